@@ -149,7 +149,8 @@ def scan_section(title: str, base: dict[str, float], reps: int, target: float,
         lines += ["", "cProfile of the periodic scan's chains, serial (tottime, top 12"
                   + ("; the first and the last chain of each model" if not serial_too else "")
                   + "):", "", "```", _profile(base, everything=serial_too), "```"]
-    stats = {"periodic_cpu": rows["periodic"][6], "periodic_periods": rows["periodic"][3]}
+    stats = {"periodic_cpu": rows["periodic"][6], "periodic_periods": rows["periodic"][3],
+             "two_cores": two_cores, "warm_wall": rows["periodic"][2][0]}
     return lines + [""], stats
 
 
@@ -190,6 +191,29 @@ def closed_loop(cpu: float, periods: int, points: int) -> list[str]:
             f"fmpy instead (a doStep of each FMU per communication point, 64 a period, "
             f"about 0.1 ms each in Python, and fmi2Get/SetFMUstate of the three at every "
             f"period start): about {fmi:.0f} s.", ""]
+
+
+def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tuple]]:
+    """Both regimes side by side for bench/run.py: its sections (title, body) and, per
+    target, (name, required s, measured s on 2 cores, detail)."""
+    sections, targets = [], []
+    scans = [("the 200-frequency x 2-model scan, Fig. 4b geometry, square valve", SQUARE,
+              reps, 0.5, True)]
+    if n32:
+        scans.append(("the same scan with N_L = N_0 = 32", N32, 1, 20.0, False))
+    for title, base, runs, goal, serial in scans:
+        lines, stats = scan_section(title, base, runs, goal, False, serial_too=serial)
+        sections.append((f"Periodic against simulated regime: {title}",
+                         "\n".join(lines[2:]).strip()))
+        targets.append((f"periodic regime, {title}", goal, stats["two_cores"],
+                        f"CPU of the runs / 2; {stats['warm_wall']:.3g} s wall on 2 warm "
+                        "workers"))
+        if base is SQUARE:
+            sections.append(("Periodic regime: what a closed-loop scan of 100 frequencies "
+                             "would cost (estimate, not run)", "\n".join(closed_loop(
+                                 stats["periodic_cpu"], int(stats["periodic_periods"]),
+                                 100)[2:]).strip()))
+    return sections, targets
 
 
 def main() -> None:

@@ -31,11 +31,14 @@ from pathlib import Path
 from callgrind import case, profiles
 from core_study import headline, paper_cases, scipy_ladder, solver_study
 from masters import engine_table, memory, wine_comparison
+from options import option_costs
+from periodic import regimes as periodic_regimes
 from segments import fastest_modes, segment_study
 from studies import band_dense, failure_study, regularisation
 from toolkit import (
     ADAMS,
     BDF,
+    BUILD,
     MARKER,
     ROOT,
     WORK,
@@ -100,7 +103,7 @@ def scan_timing(reps: int) -> tuple[str, Target]:
                                                strict=True))
         rows.append([names[c[0]], c[1], statistics.median(times), len(times), info[c][0],
                      info[c][1], info[c][2], f"{moved:.2f}"])
-    total, solver = (float(x) for x in run_core_lib(ROOT / "build" / "libpamcore.so",
+    total, solver = (float(x) for x in run_core_lib(BUILD / "libpamcore.so",
                                                    PROFILE_SCAN).split())
     text = md_table(["settings", "workers", "wall s (median)", "runs",
                      "points periodic (of 200)", "simulated s (both models)",
@@ -125,8 +128,8 @@ def main() -> None:
                     help="replace what follows the marker line in MD (docs/performance.md) "
                          "with the report, keeping the notes above it")
     ap.add_argument("--skip", nargs="*", default=[],
-                    help="sections to skip: solvers cases main memory segments modes wine "
-                         "scan profile band failures reg")
+                    help="sections to skip: solvers cases main memory segments options modes "
+                         "scan periodic wine profile band failures reg")
     args = ap.parse_args()
     stale = stale_build()
     if stale:
@@ -159,6 +162,9 @@ def main() -> None:
         targets.append(target)
         seg_best = found32 or seg_best
         sections.append(("Target: Model 1 with N_L = N_0 = 32 within 500 Pa", text))
+    if "options" not in skip:
+        sections.append(("What each physics option costs (N = 32)",
+                         option_costs(max(3, reps - 4))))
     if "modes" not in skip:
         sections.append(("What the line's fastest modes need (N_L = N_0 = 32, default run)",
                          fastest_modes(trace_lib)))
@@ -167,6 +173,11 @@ def main() -> None:
         targets.append(target)
         sections.append(("Target: the 200-frequency x 2-model scan (5-200 Hz, cffi engine)",
                          text))
+    if "periodic" not in skip:
+        found_sections, found = periodic_regimes(1 if args.quick else 3)
+        sections += found_sections
+        targets += [Target(name, goal, figure, "s", higher_is_better=False, detail=detail)
+                    for name, goal, figure, detail in found]
     if "wine" not in skip:
         text, ratios = wine_comparison(guid, 3 if args.quick else 5)
         notes.append(f"win64 under wine against linux64, net of start-up (no target, a "

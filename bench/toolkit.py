@@ -20,10 +20,10 @@ from typing import TypeVar
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
+BUILD = ROOT / "build"
 sys.path.insert(0, str(ROOT / "python"))
 
 from pam import core  # noqa: E402
-from pam.paths import BUILD  # noqa: E402
 from pam.reference import simulate_reference  # noqa: E402
 
 # The prefix scripts/sundials.sh installs; a checkout without one (a worktree) names

@@ -26,7 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
 
 from pam import core, params, profile  # noqa: E402
-from pam import reference as R  # noqa: E402
+from pam import line_modes as M  # noqa: E402
 from pam import validation as V  # noqa: E402
 from pam.analysis import Comparison, RepeatRule  # noqa: E402
 from pam.cases import PAPER_CASES  # noqa: E402
@@ -89,12 +89,12 @@ def resonance_table() -> list[dict[str, float]]:
         for cap in (V.ISOTHERMAL, V.ADIABATIC):
             for n in N_LIST:
                 values = V.lossless_line(line, n, cap)
-                a, lx = R.wave_speed(params.full(values)), V.line_length(values, line)
+                a, lx = M.wave_speed(params.full(values)), V.line_length(values, line)
                 f = V.resonances(values, 2)
                 rows.append({"line": line, "capacitance": cap, "N": n, "a": a, "Lx": lx,
                              "f1": float(f[0]), "f2": float(f[1]) if n > 1 else math.nan,
-                             "exact1": R.quarter_wave(1, a, lx),
-                             "exact2": R.quarter_wave(2, a, lx), "one_cell": R.one_cell(a, lx)})
+                             "exact1": M.quarter_wave(1, a, lx),
+                             "exact2": M.quarter_wave(2, a, lx), "one_cell": M.one_cell(a, lx)})
     return rows
 
 

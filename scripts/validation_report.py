@@ -32,8 +32,8 @@ from validation_tables import (  # noqa: E402
     series,
 )
 
+from pam import line_modes as M  # noqa: E402
 from pam import params, regime  # noqa: E402
-from pam import reference as R  # noqa: E402
 from pam import validation as V  # noqa: E402
 from pam.cases import PAPER_CASES  # noqa: E402
 from pam.regime import Settings  # noqa: E402
@@ -59,9 +59,9 @@ def render(data: dict) -> str:
     tests = data["tests"]
     f4, f6 = numbers["fig4b"], numbers["fig6b"]
     v4 = params.full(PAPER_CASES["fig4b"])
-    a_iso = R.wave_speed(v4)
-    quarter = [R.quarter_wave(j, a_iso, v4["L"] + v4["L0"]) for j in (1, 2, 3, 4)]
-    half = [R.half_wave(j, a_iso, v4["L0"]) for j in (1, 2)]
+    a_iso = M.wave_speed(v4)
+    quarter = [M.quarter_wave(j, a_iso, v4["L"] + v4["L0"]) for j in (1, 2, 3, 4)]
+    half = [M.half_wave(j, a_iso, v4["L0"]) for j in (1, 2)]
     low, second = rest["M1 N=1"][1], rest[conv][1]
     orders = [V.observed_order([series(data, c, "M1 iso doc")[n] for n in (16, 32, 64)])[0]
               for c in CASES]

@@ -131,6 +131,7 @@ def test_binary_needs_no_sundials_library():
     assert "sundials" not in out.lower()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not (sys.platform.startswith("linux") and platform.machine() == "x86_64"),
                     reason="the CMake-built reference binary is x86_64-linux")
 def test_built_from_its_sources_it_computes_the_same_bits(tmp_path):

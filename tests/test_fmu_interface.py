@@ -142,3 +142,20 @@ def test_step_beyond_stop_time_is_an_error(host):
 def test_step_to_stop_time_within_drift_is_accepted(host):
     host.start(stop_time=0.01)
     assert host.call("doStep", 0.0, 0.01 + 1e-12) == OK
+
+
+@pytest.mark.parametrize("params", [{"solver": 2}, {"solver": 2, "N_L": 8, "N_0": 8},
+                                    {"solver": 2, "waveform": 2, "model": 2}])
+def test_adams_logs_only_real_errors(unzipped, model_description, params):
+    """Adams iterates without a Jacobian: asking CVODE for its Jacobian counters would log
+    a false error at every solver message. With every category on, a good run logs no
+    error or warning, and its solver lines are there."""
+    host = Host(unzipped, model_description, logging_on=True)
+    host.start(**params)
+    t = 0.0
+    for _ in range(100):
+        assert host.call("doStep", t, 1e-3) == OK, host.errors()
+        t += 1e-3
+    assert [m for s, _, m in host.messages if s != OK] == []
+    assert any(c == "logSolver" for _, c, _ in host.messages)
+    host.close()

@@ -22,9 +22,9 @@ from fmpy.validation import validate_fmu
 # The reference is the CMake build's linux64 (x86-64) binary: elsewhere there is nothing
 # to compare with. fmpy names the folder linux64 on 64-bit ARM as well, hence the check
 # of the machine.
-pytestmark = pytest.mark.skipif(
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(
     not (sys.platform.startswith("linux") and platform.machine() == "x86_64"),
-    reason="the CMake-built reference binary is linux64 on x86-64")
+    reason="the CMake-built reference binary is linux64 on x86-64")]
 
 # What a user must pass: fmpy's CMake project leaves every symbol visible (SUNDIALS' too)
 # and links no libm, so the binary would only load into a process that has libm already.

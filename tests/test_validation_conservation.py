@@ -50,3 +50,33 @@ def test_the_check_can_fail(config):
     values = PAPER_CASES["fig4b"] | CONFIGS[config] | {"capacitance": 2}
     residual, m_in = mass_residual(values, T)
     assert np.abs(residual).max() > 0.3 * np.abs(m_in).max()
+
+
+ISO = {"orifice_S": 2, "orifice_1": 2, "b_S": 0.3, "b_1": 0.3}
+SWITCHING = {"t_open": 2e-3, "t_close": 2e-3}
+OPTIONS = {
+    "unsteady friction": {"friction": 3},
+    "wall heat": {"capacitance": 3},
+    "ISO 6358 orifices": ISO,
+    "valve switching": SWITCHING,
+    "all of them": {"friction": 3, "capacitance": 3} | ISO | SWITCHING,
+}
+
+
+@pytest.mark.parametrize("model", [1, 2])
+@pytest.mark.parametrize("option", OPTIONS)
+def test_every_physics_option_conserves_mass(option, model):
+    """The options move gas only through the fluxes the plain lines have: the delivered
+    mass (the integral of G_S) is what the nodes gained, to round-off. With wall heat
+    (capacitance 3) a node's pressure is no longer its density times R T_S, so there the
+    node densities of the locals are counted; otherwise the profile's pressures too."""
+    values = (PAPER_CASES["fig4b"] | {"model": model, "N_L": 8, "N_0": 8 if model == 1 else 1}
+              | OPTIONS[option] | {"waveform": 1})
+    out, _ = core.simulate(values, T)
+    scale = np.abs(out["m_in"]).max()
+    assert scale > 1e-4
+    locals_residual = out["mL"] + out["m"] - out["mL"][0] - out["m"][0] - out["m_in"]
+    assert np.abs(locals_residual).max() <= TOL * scale
+    if values.get("capacitance", 1) != 3:
+        residual, _ = mass_residual(values, T)
+        assert np.abs(residual).max() <= TOL * scale

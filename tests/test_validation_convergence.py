@@ -38,6 +38,7 @@ def amplitudes():
     return dict(zip(jobs, done, strict=True))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", PAPER_CASES)
 def test_amplitude_changes_less_than_5_percent_from_32_to_64(case, amplitudes):
     key = _key(PAPER_CASES[case])

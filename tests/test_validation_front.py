@@ -10,7 +10,7 @@ import pytest
 
 from pam import params
 from pam.cli import main
-from pam.reference import wave_speed
+from pam.line_modes import wave_speed
 from pam.validation import LINES, REST_PRESSURE, lossless_line, step_response
 
 BEFORE, BY = 0.85, 1.1  # in units of the travel time Lx/a

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from pam import core, params
-from pam.reference import one_cell, quarter_wave, wave_speed
+from pam.line_modes import one_cell, quarter_wave, wave_speed
 from pam.validation import LINES, line_length, lossless_line, resonances
 
 TOL = 0.01

@@ -17,7 +17,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from pam import core, params, reference
+from pam import core, line_modes, params, reference
 
 
 @dataclass(frozen=True)
@@ -106,7 +106,7 @@ def plot(profile: Profile, path: Path, title: str = "") -> None:
     ax.axvline(L, color="w", lw=1, ls="--")
     ax.text(L, t[-1], " PAM inlet orifice", color="w", va="top", fontsize=8)
     # a front leaving the valve at the first time drawn, at the small-signal speed
-    a = reference.wave_speed(profile.values)
+    a = line_modes.wave_speed(profile.values)
     reach = min(t[-1] - t[0], (L + L0) / a)
     ax.plot([0, a * reach], [t[0], t[0] + reach], color="w", lw=0.8, ls=":",
             label=f"x = a (t - {t[0]:g} s), a = {a:.0f} m/s")

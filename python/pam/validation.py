@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pam import core, params, reference
+from pam import core, line_modes, params, reference
 
 LINES = ("pipeline", "bladder")
 ISOTHERMAL, ADIABATIC = 1, 2
@@ -119,7 +119,7 @@ def step_response(line: str, segments: int = 64, capacitance: int = ISOTHERMAL,
     Mach number sqrt(p_after/p_before))."""
     values = lossless_line(line, segments, capacitance,
                            p_supply=REST_PRESSURE * (1 + step))
-    travel = line_length(values, line) / reference.wave_speed(params.full(values))
+    travel = line_length(values, line) / line_modes.wave_speed(params.full(values))
     tau = np.linspace(0.0, span, points)
     out, _ = core.simulate(values, tau * travel, rtol=rtol)
     rise = (out[closed_end(line)] - REST_PRESSURE) / (REST_PRESSURE * step)
