@@ -3,7 +3,7 @@
 Not a test, and CI does not run it. After the README's setup command (which builds
 build/pam.fmu, build/libpamcore.so, build/fmi_script and build/win64/):
 
-    .venv/bin/python bench/run.py --write docs/performance.md    # a few minutes
+    .venv/bin/python bench/run.py --write docs/performance.md    # about 15 minutes
     .venv/bin/python bench/run.py --quick                         # fewer repeats
 
 Everything in one run, side by side: the scipy reference, the C core through cffi,
