@@ -21,6 +21,9 @@ from matrix_fmi import dialect
 from matrix_probe import build_rows
 from matrix_rows import SETTABLE, read_variables
 
+# Slow tier (the whole matrix, every row in a child host process).
+pytestmark = pytest.mark.slow
+
 OK, DISCARD, ERROR = 0, 2, 3
 NAMES = MATRIX_NAMES
 HERE = Path(__file__).parent

@@ -27,6 +27,7 @@ def leftovers(folder: Path) -> list[str]:
     return [p.name for p in folder.iterdir()]
 
 
+@pytest.mark.slow
 def test_version_from_the_console_entry():
     done = subprocess.run([*PAM, "--version"], capture_output=True, text=True, check=True)
     assert done.stdout.strip() == f"pam {__version__}"
@@ -178,6 +179,7 @@ def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, ar
     assert leftovers(tmp_path) == []
 
 
+@pytest.mark.slow
 def test_bad_input_from_a_real_process(tmp_path):
     out = tmp_path / "out"
     done = subprocess.run([*PAM, "scan", "--from", "50", "--to", "5", "--out", str(out)],
@@ -310,6 +312,7 @@ print(json.dumps({"status": status, "modules": modules, "libraries": libraries,
 """
 
 
+@pytest.mark.slow
 def test_an_installed_copy_runs_from_anywhere(tmp_path):
     """`pip install` (not editable) into a fresh folder: `pam simulate` run from another
     folder uses that copy's modules, FMU and core library, not the checkout's."""
@@ -346,7 +349,7 @@ def test_an_installed_copy_runs_from_anywhere(tmp_path):
 
 
 LAYERS = [{"reference", "analysis", "cases", "tables", "executor", "paths", "csvplot",
-           "tube_acoustics", "muscle"},
+           "tube_acoustics", "muscle", "line_modes"},
           {"core", "fmu", "bergh_tijdeman", "loop_reference", "loop_metrics", "loop_system"},
           {"params", "small_signal", "loop_runners"}, {"steppers"}, {"regime"},
           {"scan", "compare", "validation", "profile", "plots", "tube_response", "loop_plots"},

@@ -61,6 +61,7 @@ def test_quasi_steady_options_miss_the_formula(tmp_path, capsys):
     assert "reference: model" in printed
 
 
+@pytest.mark.slow
 def test_time_domain_check_through_the_fmu(tmp_path, capsys):
     out, printed = run(tmp_path, capsys, "--check", "30,57.8", "--rtol", "1e-8")
     check = read_csv(out / "bergh_tijdeman_check.csv")

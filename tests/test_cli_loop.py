@@ -12,6 +12,9 @@ from fmpy.util import read_csv
 
 from pam.cli import COMMANDS, main
 
+# Slow tier (each closed-loop run co-simulates three FMUs, some in a child process).
+pytestmark = pytest.mark.slow
+
 QUICK = ["--stop-time", "0.5", "--step", "1e-3"]  # 500 communication steps
 
 

@@ -11,6 +11,9 @@ import numpy as np
 import pytest
 from fmus import FMUS, NAMES
 
+# Slow tier (external importers (libcosim, fmutool) in child processes).
+pytestmark = pytest.mark.slow
+
 # libcosim counts time in integer nanoseconds and converts with t = ns / 1e9. A step of
 # 1/512 s is 1953125 ns exactly, and every multiple of it is exact in binary: both
 # masters then hand the FMU the very same communication points, bit for bit.

@@ -15,6 +15,9 @@ from pam import muscle
 from pam.loop_runners import RUNNERS, build_container, run_container, run_fmpy_ssp, run_libcosim
 from pam.loop_system import BINDINGS, CONNECTIONS, SSD_NAME, Loop, LoopError, pack
 
+# Slow tier (three co-simulation runners over the same loop).
+pytestmark = pytest.mark.slow
+
 STOP, STEP = 1.0, 1e-4
 # Across the two clocks (integer nanoseconds against k*step in double) the units see
 # instants one ulp apart; an adaptive solver's step control turns that into another

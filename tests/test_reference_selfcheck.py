@@ -18,6 +18,9 @@ import pam.reference as ref
 from pam.cases import PAPER_CASES
 from pam.reference import DEFAULTS, breakpoints, friction, orifice, simulate_reference
 
+# Slow tier (the long self-checks of the scipy reference).
+pytestmark = pytest.mark.slow
+
 RT = DEFAULTS["R"] * DEFAULTS["T_S"]
 P_SUPPLY = DEFAULTS["p_supply"]
 FIG4B = PAPER_CASES["fig4b"]

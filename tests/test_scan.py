@@ -37,6 +37,7 @@ def test_scan_divergence_equals_compare_at_that_frequency(tmp_path, sets, capsys
     assert f"{float(summary['divergence_percent']):+.3f} %" in printed
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_numbers_of_the_local_executor(tmp_path):
     values = [20.0, 45.0, 110.0]
     local = scan({"L0": 1.5}, "n", values, Settings(), SERIAL)

@@ -35,6 +35,9 @@ from wine_master import (
     translate,
 )
 
+# Slow tier (wine starts a Windows process per run).
+pytestmark = pytest.mark.slow
+
 NAMES = MATRIX_NAMES
 VARIABLES = {fmu: read_variables(FMUS[fmu].xml, open_minimum(fmu)) for fmu in NAMES}
 VRS = {fmu: {v.name: v.vr for v in VARIABLES[fmu]} for fmu in NAMES}

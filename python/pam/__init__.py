@@ -4,7 +4,8 @@ The modules in layers; each imports pam modules of the layers above it only (a t
 checks this; a new module belongs in a layer here):
 
 1. reference (the independent scipy solver, and every formula of the model the harness
-   needs: areas, volumes, masses, front delays, wave speeds, modes), analysis (the
+   needs: areas, volumes, masses, front delays), line_modes (wave speeds and the
+   lossless lines' modes), analysis (the
    periodic rule, amplitudes, divergence, bands; no model), cases (the paper's),
    tables (CSV), executor (inline, local processes or Dask), paths (the native files in
    _native/, or $PAM_FMU, $PAM_CORE_LIB), csvplot, tube_acoustics (the exact laminar
