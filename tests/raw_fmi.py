@@ -3,6 +3,7 @@ NULL pointers, wrong counts, a missing logger. Every function returns the bare s
 each instance keeps the messages logged to it."""
 
 import ctypes as C
+from collections.abc import Callable
 from pathlib import Path
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
@@ -88,7 +89,49 @@ class Library:
         return self.fns[name](*args)
 
 
-class Instance:
+class Calls:
+    """What an instance of either FMI version does alike: call a function on itself, and
+    the FMU-state round trip under the version's names (STATE: get, size, serialize,
+    deserialize, free)."""
+
+    STATE = ("GetFMUstate", "SerializedFMUstateSize", "SerializeFMUstate",
+             "DeSerializeFMUstate", "FreeFMUstate")
+    lib: Callable[..., object]
+    c: object
+    messages: list[tuple[int, str, str]]
+
+    def __call__(self, name: str, *args):
+        return self.lib(name, self.c, *args)
+
+    def get_state(self):
+        state = VOIDP()
+        return self(self.STATE[0], C.byref(state)), state
+
+    def serialize(self, state) -> bytes:
+        size = SIZE()
+        assert self(self.STATE[1], state, C.byref(size)) == OK
+        buffer = C.create_string_buffer(size.value)
+        assert self(self.STATE[2], state, buffer, size) == OK
+        return buffer.raw
+
+    def deserialize(self, data: bytes):
+        state = VOIDP()
+        buffer = C.create_string_buffer(data, len(data))
+        return self(self.STATE[3], buffer, len(data), C.byref(state)), state
+
+    def free_state(self, state) -> int:
+        return self(self.STATE[4], C.byref(state))
+
+    def errors(self) -> list[str]:
+        return [text for status, _, text in self.messages if status >= DISCARD]
+
+    def close(self) -> None:
+        if self.c:
+            self.lib("FreeInstance", self.c)
+        self.c = None
+
+
+class Instance(Calls):
     """One fmi2Component and the messages its logger received: (status, category, text)."""
 
     def __init__(self, lib: Library, *, logger: bool = True, callbacks: bool = True,
@@ -106,32 +149,3 @@ class Instance:
     def _log(self, env, name, status, category, message) -> None:
         self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
 
-    def __call__(self, name: str, *args):
-        return self.lib(name, self.c, *args)
-
-    def get_state(self):
-        state = VOIDP()
-        return self("GetFMUstate", C.byref(state)), state
-
-    def serialize(self, state) -> bytes:
-        size = SIZE()
-        assert self("SerializedFMUstateSize", state, C.byref(size)) == OK
-        buffer = C.create_string_buffer(size.value)
-        assert self("SerializeFMUstate", state, buffer, size) == OK
-        return buffer.raw
-
-    def deserialize(self, data: bytes):
-        state = VOIDP()
-        buffer = C.create_string_buffer(data, len(data))
-        return self("DeSerializeFMUstate", buffer, len(data), C.byref(state)), state
-
-    def free_state(self, state) -> int:
-        return self("FreeFMUstate", C.byref(state))
-
-    def errors(self) -> list[str]:
-        return [text for status, _, text in self.messages if status >= DISCARD]
-
-    def close(self) -> None:
-        if self.c:
-            self.lib("FreeInstance", self.c)
-        self.c = None

@@ -7,6 +7,8 @@ either version alike."""
 import ctypes as C
 from pathlib import Path
 
+from raw_fmi import Calls
+
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 
 VOIDP, SIZE, CHARP = C.c_void_p, C.c_size_t, C.c_char_p
@@ -120,8 +122,11 @@ class Step:
                 C.byref(self.last))
 
 
-class Instance:
+class Instance(Calls):
     """One fmi3Instance and the messages its logger received: (status, category, text)."""
+
+    STATE = ("GetFMUState", "SerializedFMUStateSize", "SerializeFMUState",
+             "DeserializeFMUState", "FreeFMUState")
 
     def __init__(self, lib: Library, *, logger: bool = True, guid: str | None = "",
                  name: bytes | None = b"matrix", event_mode: bool = False,
@@ -147,37 +152,7 @@ class Instance:
     def _log(self, env, status, category, message) -> None:
         self.messages.append((status, (category or b"").decode(), (message or b"").decode()))
 
-    def __call__(self, name: str, *args):
-        return self.lib(name, self.c, *args)
-
     def step(self, t: float, h: float) -> int:
         """fmi3DoStep(t, h); its outputs in last_step."""
         self.last_step = Step()
         return self("DoStep", t, h, True, *self.last_step.args())
-
-    def get_state(self):
-        state = VOIDP()
-        return self("GetFMUState", C.byref(state)), state
-
-    def serialize(self, state) -> bytes:
-        size = SIZE()
-        assert self("SerializedFMUStateSize", state, C.byref(size)) == OK
-        buffer = C.create_string_buffer(size.value)
-        assert self("SerializeFMUState", state, buffer, size) == OK
-        return buffer.raw
-
-    def deserialize(self, data: bytes):
-        state = VOIDP()
-        buffer = C.create_string_buffer(data, len(data))
-        return self("DeserializeFMUState", buffer, len(data), C.byref(state)), state
-
-    def free_state(self, state) -> int:
-        return self("FreeFMUState", C.byref(state))
-
-    def errors(self) -> list[str]:
-        return [text for status, _, text in self.messages if status >= DISCARD]
-
-    def close(self) -> None:
-        if self.c:
-            self.lib("FreeInstance", self.c)
-        self.c = None
