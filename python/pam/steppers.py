@@ -94,8 +94,11 @@ class FmuStepper:
             if ti > self._time:  # t = 0 reads the initial outputs: no step to take
                 self._fmu.doStep(self._time, float(ti) - self._time)
                 self._time = float(ti)
-            rows[i] = self._fmu.getReal(refs)
+            rows[i] = self._read(refs)
         return {name: rows[:, k] for k, name in enumerate(names)}
+
+    def _read(self, refs: list[int]) -> list[float]:
+        return self._fmu.getReal(refs)
 
     def close(self) -> None:
         self._fmu.terminate()
@@ -132,15 +135,8 @@ class Fmu3Stepper(FmuStepper):
         setter([var.valueReference], [bool(value) if var.type == "Boolean" else
                                       float(value) if var.type == "Float64" else int(value)])
 
-    def advance(self, t: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
-        refs = [self._vars[name].valueReference for name in names]
-        rows = np.empty((t.size, len(names)))
-        for i, ti in enumerate(t):
-            if ti > self._time:
-                self._fmu.doStep(self._time, float(ti) - self._time)
-                self._time = float(ti)
-            rows[i] = self._fmu.getFloat64(refs)
-        return {name: rows[:, k] for k, name in enumerate(names)}
+    def _read(self, refs: list[int]) -> list[float]:
+        return self._fmu.getFloat64(refs)
 
 
 def stepper(engine: str, values: Mapping[str, float], rtol: float) -> Stepper:
