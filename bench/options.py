@@ -26,14 +26,6 @@ OPTIONS: list[tuple[str, dict]] = [
 ]
 
 
-def state_count(params: dict) -> int:
-    ffi, lib = core._library()
-    owner, par = core._params(params)
-    count = int(lib.pam_state_count(par))
-    del owner
-    return count
-
-
 def option_costs(reps: int) -> str:
     """Model 1 (N_L = N_0 = 32) and Model 2 (N_L = 32), square PWM at the Fig. 4b
     defaults, 0.5 s, 1 ms outputs, the FMU's default solver (BDF, rtol 1e-6). Each
@@ -52,11 +44,11 @@ def option_costs(reps: int) -> str:
     rows = []
     for model in (1, 2):
         base_key = (model, OPTIONS[0][0])
-        base_states = state_count(configs[base_key])
+        base_states = core.state_count(configs[base_key])
         base_cpu = statistics.median(cpu[base_key])
         for name, _ in OPTIONS:
             key = (model, name)
-            states = state_count(configs[key])
+            states = core.state_count(configs[key])
             per_s = statistics.median(cpu[key]) / T
             rows.append([f"Model {model}", name, states, states - base_states,
                          f"{per_s:.3g}", f"{1 / per_s:.3g}",

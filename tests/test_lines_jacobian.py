@@ -18,17 +18,13 @@ WALLS = [(f, c) for f in (1, 2, 3) for c in (1, 2, 3)]
 SPEEDS = {"laminar": 0.8, "blended": 2.3, "turbulent": 9.0}
 
 
-def n_states(params):
-    return core.linearise(params, 0.0, None)[0].size
-
-
 def layout_counts(params):
     """The memory terms per segment and per node that params call for."""
     segments = params["N_L"] + (0 if params["model"] == 2 else params["N_0"])
     nodes = params["N_L"] + 1 + (1 if params["model"] == 2 else params["N_0"] + 1)
     plain = {**params, "friction": 2, "capacitance": 1}
-    nf = (n_states({**plain, "friction": 3}) - n_states(plain)) // segments
-    nt = (n_states({**plain, "capacitance": 3}) - n_states(plain)) // nodes
+    nf = (core.state_count({**plain, "friction": 3}) - core.state_count(plain)) // segments
+    nt = (core.state_count({**plain, "capacitance": 3}) - core.state_count(plain)) // nodes
     return (nf if params.get("friction") == 3 else 0), (nt if params.get("capacitance") == 3 else 0)
 
 

@@ -254,6 +254,15 @@ class Run:
         self.close()
 
 
+def state_count(params: Mapping[str, float] | None) -> int:
+    """The size of the state vector that params call for."""
+    ffi, lib = _library()
+    owner, par = _params(params or {})
+    count = int(lib.pam_state_count(par))
+    del owner
+    return count
+
+
 def linearise(params: Mapping[str, float] | None, t: float,
               y: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(y, ydot, J) of the C right-hand side at time t (from t0 = 0), at y or, if y is

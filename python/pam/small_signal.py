@@ -43,10 +43,6 @@ def full_values(params: Mapping[str, float]) -> dict[str, float]:
     return {row["name"]: row["start"] for row in core.variables()} | dict(params)
 
 
-def _state_count(params: Mapping[str, float]) -> int:
-    return core.linearise(params, 0.0)[0].size
-
-
 @dataclass(frozen=True)
 class Layout:
     """Where the nodes of a segmented layout sit in its state vector."""
@@ -73,11 +69,11 @@ def layout(params: Mapping[str, float]) -> Layout:
     n_0 = 0 if model == 2 else int(v["N_0"])
     if n_l <= 1 and int(v["N_0"]) <= 1:
         raise ValueError("the one-cell layouts (N_L = N_0 = 1) have another state vector")
-    n = _state_count(params)
+    n = core.state_count(params)
     # one segment more, or one fewer at the core's largest N_L (256)
     most = next(float(row["max"]) for row in core.variables() if row["name"] == "N_L")
     step = 1 if n_l < most else -1
-    stride = (_state_count(dict(params) | {"N_L": n_l + step}) - n) * step
+    stride = (core.state_count(dict(params) | {"N_L": n_l + step}) - n) * step
     heat, odd = divmod(n - 3 - (n_l + n_0) * stride, 2)
     if odd or heat < 0 or stride < 2 + heat:
         raise ValueError(f"{n} states with a stride of {stride} fit no segmented layout")
