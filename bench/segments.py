@@ -71,18 +71,7 @@ core.simulate({params}, np.array([0.0, {T}]), rtol=1e-6)
 
 def linearised(params: dict, t: float, y: np.ndarray) -> np.ndarray:
     """Eigenvalues of the core's analytic Jacobian at (t, y)."""
-    ffi, lib = core._library()
-    owner, par = core._params(params)
-    n = lib.pam_state_count(par)
-    jac, ydot = np.empty(n * n), np.empty(n)
-    msg = ffi.new("char[]", 256)
-    y = np.ascontiguousarray(y, dtype=float)
-    if lib.pam_linearise(par, t, ffi.from_buffer("double[]", y), ffi.NULL,
-                         ffi.from_buffer("double[]", ydot), ffi.from_buffer("double[]", jac),
-                         msg, 256) < 0:
-        raise RuntimeError(ffi.string(msg).decode())
-    del owner
-    return np.linalg.eigvals(jac.reshape(n, n))
+    return np.linalg.eigvals(core.linearise(params, t, y)[2])
 
 
 def fastest_modes(trace_lib: Path) -> str:
