@@ -164,7 +164,10 @@ pam_add_fmu(pam3 FMI 3 XML "${CMAKE_SOURCE_DIR}/fmu/pam3/modelDescription.xml"
 
 if(NOT PAM_FMU_ONLY)
   # The core for Python's cffi: the same objects, with the pam_* API of pam_api.h.
-  add_library(pamcore SHARED c_src/pam_api.c)
+  # and the closed loop's other two units, stepped with pam's in process (pam_loop.c)
+  add_library(pamcore SHARED c_src/pam_api.c c_src/pam_loop.c c_src/muscle_law.c
+              c_src/muscle_model.c c_src/muscle_variables.c c_src/muscle_unit.c
+              c_src/controller_law.c c_src/controller_variables.c c_src/controller_unit.c)
   target_link_libraries(pamcore PRIVATE pam_core)
   pam_harden(pamcore)
   pam_link_sundials(pamcore exports_core.map)

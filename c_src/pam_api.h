@@ -88,4 +88,38 @@ void pam_run_free(pam_run *run);
 int pam_simulate(const struct pam_config *config, double rtol, const double *t_out, int n_out,
                  double *out, int *n_done, pam_stats *stats, char *msg, size_t msg_len);
 
+/* The closed loop of pam.fmu, muscle.fmu and controller.fmu (pam_loop.c) in one
+ * process, stepped as the project's co-simulation runners step the FMUs: a fixed step
+ * h, every unit stepping from t_k = k*h with the values passed at t_k (Jacobi), then
+ * pam.p2 -> muscle.p, muscle.x -> controller.x, controller.duty -> pam.duty. Units are
+ * numbered PAM_LOOP_PAM, _MUSCLE, _CONTROLLER; their variables are their FMUs'. */
+enum { PAM_LOOP_PAM, PAM_LOOP_MUSCLE, PAM_LOOP_CONTROLLER, PAM_LOOP_UNITS };
+/* a trace row: t, then muscle.x, controller.duty, pam.p2, muscle.F, muscle.kappa,
+ * muscle.v, as read at t after the step that ends there */
+enum { PAM_LOOP_TRACE = 7 };
+typedef struct pam_loop pam_loop;
+/* the row of a unit's variable, or -1 */
+int pam_loop_var_find(int unit, const char *name);
+/* Sets values[i] on row rows[i] of unit units[i] over the defaults, checks every unit's
+ * values, creates the units at t = 0 and passes the start values once. NULL with a
+ * message naming the unit and the value on failure. */
+pam_loop *pam_loop_create(int count, const int *units, const int *rows, const double *values,
+                          double step, double rtol, char *msg, size_t msg_len);
+/* `steps` steps; rows (NULL: none kept) receives a trace row after each. 0, or -1 with a
+ * message and *n_done the steps made. */
+int pam_loop_advance(pam_loop *loop, long steps, double *rows, long *n_done, char *msg,
+                     size_t msg_len);
+/* the trace row of the loop's current point */
+void pam_loop_read(const pam_loop *loop, double *row);
+/* The loop's state at its current point: [k, the three values passed (into pam.duty,
+ * muscle.p, controller.x), then each unit's FMU-state primary data from offsets[unit]]
+ * (pam: t, PWM period, latched duty, valve opening, state vector; muscle: t, x, v;
+ * controller: t, last sample, its duty, error and integral). The size; offsets may be
+ * NULL. */
+int pam_loop_state_size(const pam_loop *loop, int *offsets);
+void pam_loop_save(const pam_loop *loop, double *state);
+/* every unit's restore checks; 0, or -1 with a message naming the part refused */
+int pam_loop_restore(pam_loop *loop, const double *state, char *msg, size_t msg_len);
+void pam_loop_free(pam_loop *loop);
+
 #endif

@@ -47,7 +47,8 @@ def traces(ssp, tmp_path_factory) -> dict[str, np.ndarray]:
     return {"fmpy-ssp": run_fmpy_ssp(ssp, STOP, STEP),
             "fmpy-ssp, container clock": run_fmpy_ssp(ssp, STOP, STEP, clock="container"),
             "libcosim": run_libcosim(ssp, STOP, STEP),
-            "container": run_container(container, STOP, STEP)}
+            "container": run_container(container, STOP, STEP),
+            "core": RUNNERS["core"](ssp, STOP, STEP)}
 
 
 def test_the_ssd_is_ssp_1_0_and_states_the_loop(ssp):
@@ -115,6 +116,10 @@ def test_the_same_clock_gives_the_same_bits(traces):
     a, c = traces["fmpy-ssp, container clock"], traces["container"]
     for name in ("time", *STATES):
         np.testing.assert_array_equal(a[name], c[name], err_msg=name)
+    # the units in process: every column, F and the duty too (read as fmpy's SSP
+    # support reads them, before the exchange)
+    for name in a.dtype.names:
+        np.testing.assert_array_equal(a[name], traces["core"][name], err_msg=name)
 
 
 def test_the_clocks_differ_by_the_solvers_error_only(traces):
@@ -140,7 +145,7 @@ def test_the_force_is_read_before_or_after_the_exchange(traces):
 
 
 def test_every_runner_is_named():
-    assert set(RUNNERS) == {"fmpy-ssp", "libcosim", "container"}
+    assert set(RUNNERS) == {"fmpy-ssp", "libcosim", "container", "core"}
 
 
 def test_a_step_must_be_whole_nanoseconds(ssp):

@@ -45,6 +45,11 @@ def _library() -> tuple[cffi.FFI, object]:
         return _loaded()
 
 
+def library() -> tuple[cffi.FFI, object]:
+    """The same, for the modules that call other parts of the library (pam.loop_core)."""
+    return _library()
+
+
 def variables() -> list[dict[str, object]]:
     """The settable-variable table of the C core (name, vr, kind, bounds...)."""
     ffi, lib = _library()

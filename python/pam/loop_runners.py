@@ -1,10 +1,11 @@
-"""Three runners of the closed loop's SSP (pam.loop_system): fmpy's SSP support,
-libcosim (libcosimpy), and one container FMU built with fmpy from the same SSD. Each
+"""Four runners of the closed loop's SSP (pam.loop_system): fmpy's SSP support,
+libcosim (libcosimpy), one container FMU built with fmpy from the same SSD, and the
+units of the three FMUs stepped in process by the same scheme (pam.loop_core). Each
 returns the trace pam.loop_system.TRACE names as an fmpy-style structured array
 ('time' and one field per name), on the grid t = k*step, k = 0 .. stop/step, the values
 at t being those after the step that ends there (at k = 0 those after initialisation).
 
-All three are the same co-simulation scheme: a fixed step; every unit steps from the
+All four are the same co-simulation scheme: a fixed step; every unit steps from the
 same communication point with the inputs of that point (a Jacobi scheme), the outputs
 are passed on after all have stepped; start values are passed around the loop once
 before the first step. At the same step they agree to the bit where the master hands
@@ -347,6 +348,25 @@ def run_container_ssp(ssp: Path, stop_time: float, step: float) -> Trace:
         return run_container(container, stop_time, step)
 
 
+# ---- (d) the units in process ---------------------------------------------------------
+
+def run_core(ssp: Path, stop_time: float, step: float) -> Trace:
+    """The SSD's parameter sets on the three units of the FMUs, stepped in one process
+    by the same scheme and the container's clock (pam.loop_core): the trace equals
+    fmpy's SSP support's with that clock to the bit (tests/test_loop_core.py), at a
+    fraction of the cost, and without the FMUs."""
+    from pam.loop_core import LoopCore
+
+    count = steps_of(stop_time, step)
+    values = {unit: {name: float(text) for name, text in named.items()}
+              for unit, named in _unit_parameters(ssp).items()}
+    with LoopCore(values, step) as loop:
+        first = loop.read()
+        rows = np.concatenate([first, loop.advance(count)])
+    return _trace(np.arange(count + 1) * step, {name: rows[name] for name in TRACE})
+
+
 RUNNERS: dict[str, Callable[[Path, float, float], Trace]] = {
     "fmpy-ssp": run_fmpy_ssp, "libcosim": run_libcosim, "container": run_container_ssp,
+    "core": run_core,
 }

@@ -37,7 +37,9 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--target", type=common.non_negative, metavar="METRES",
                    help="the target lift x_target (the same as --set x_target=...)")
     p.add_argument("--runner", choices=tuple(RUNNERS), default="container",
-                   help="container: one FMU made by fmpy (default); libcosim; fmpy-ssp")
+                   help="container: one FMU made by fmpy (default); libcosim; fmpy-ssp; "
+                   "core: the three FMUs' units stepped in this process by the same "
+                   "scheme (fmpy-ssp's numbers on the container's clock, to the bit)")
 
 
 def run(args: argparse.Namespace) -> None:
