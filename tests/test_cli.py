@@ -351,9 +351,9 @@ def test_an_installed_copy_runs_from_anywhere(tmp_path):
 LAYERS = [{"reference", "analysis", "cases", "tables", "executor", "paths", "csvplot",
            "tube_acoustics", "muscle", "line_modes"},
           {"core", "fmu", "bergh_tijdeman", "loop_reference", "loop_metrics", "loop_system"},
-          {"params", "small_signal", "loop_runners"}, {"steppers"}, {"regime"},
+          {"params", "small_signal", "loop_core"}, {"steppers", "loop_runners"}, {"regime"},
           {"scan", "compare", "validation", "profile", "plots", "tube_response", "loop_plots"},
-          {"reproduce", "loop"}, {"cli"}]
+          {"reproduce", "loop"}, {"loop_periodic"}, {"loop_scan"}, {"cli"}]
 
 
 def _pam_imports(path: Path) -> list[str]:

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy.util import read_csv
+from test_cli import LAYERS
 
 from pam.cli import COMMANDS, main
 
@@ -143,16 +144,40 @@ def test_bad_input_from_a_real_process(tmp_path):
     assert "Traceback" not in done.stderr and leftovers(tmp_path) == []
 
 
-# The layers of pam/__init__.py with the closed loop's modules in them
-# (tests/test_cli.py's LAYERS, which checks the rest, does not list them yet).
-LAYERS = [{"reference", "analysis", "cases", "tables", "executor", "paths", "csvplot",
-           "muscle"},
-          {"core", "fmu", "loop_reference", "loop_metrics", "loop_system"},
-          {"params", "loop_runners"}, {"steppers"}, {"regime"},
-          {"scan", "compare", "validation", "profile", "plots", "loop_plots"},
-          {"reproduce", "loop"}, {"cli"}]
+@pytest.mark.slow
+def test_loop_scan_solves_for_the_loops_orbits(tmp_path, capsys):
+    out = tmp_path / "scan"
+    assert main(["loop-scan", "--from", "40", "--to", "100", "--points", "2", "--regime",
+                 "periodic", "--workers", "1", "--no-progress", "--out", str(out)]) == 0
+    rows = np.genfromtxt(out / "loop_scan.csv", delimiter=",", names=True, dtype=None,
+                         encoding=None)
+    np.testing.assert_allclose(rows["n"], [40.0, 100.0])
+    for tag in ("one_cell_m1", "one_cell_m2", "converged_m1", "converged_m2"):
+        assert list(rows[f"{tag}_regime"]) == ["periodic"] * 2
+        assert np.all(rows[f"{tag}_residual"] < 0.05), tag
+        assert np.all(rows[f"{tag}_multiplier"] < 1) and np.all(rows[f"{tag}_periodic"] == 1)
+        assert np.all(np.isnan(rows[f"{tag}_settling_time"]))
+        assert np.all(rows[f"{tag}_vibration"] > 0)
+    # the paper's algorithm beside it ran by shooting too
+    for line in ("one_cell", "converged"):
+        assert list(rows[f"{line}_regime"]) == ["periodic"] * 2
+        assert np.all(np.isfinite(rows[f"{line}_multiplier1"]))
+    printed = capsys.readouterr().out
+    assert "regime periodic:" in printed and "loop orbits: residual at most" in printed
+
+
+@pytest.mark.slow
+def test_pam_loop_runs_the_units_in_process(tmp_path):
+    assert main(["loop", "--runner", "core", *QUICK, "--out", str(tmp_path / "core")]) == 0
+    assert main(["loop", "--runner", "fmpy-ssp", *QUICK, "--out", str(tmp_path / "ssp")]) == 0
+    core, ssp = (read_csv(str(tmp_path / name / "loop.csv")) for name in ("core", "ssp"))
+    # fmpy's SSP support on libcosim's clock against the container's: the solvers' error
+    assert np.abs(core["x"] - ssp["x"]).max() < 2e-6 and core["x"][-1] > 0.01
+
+
+# the closed loop's modules, in the layers tests/test_cli.py states for the package
 OWN = ("muscle", "loop_reference", "loop_metrics", "loop_system", "loop_runners", "loop",
-       "loop_plots")
+       "loop_plots", "loop_core", "loop_periodic", "loop_scan")
 
 
 def test_the_loop_modules_import_only_the_layers_above_them():

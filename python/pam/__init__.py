@@ -15,16 +15,21 @@ checks this; a new module belongs in a layer here):
    one scipy hybrid system: reference and muscle composed), loop_metrics (settling,
    steady error, vibration; no model), loop_system (the loop described once; its SSD)
 3. params (parameters by FMU name, checked against the core's table), small_signal (the
-   core's frequency response from its Jacobian), loop_runners (the loop's SSP through
-   fmpy's SSP support, libcosim, or one container FMU)
-4. steppers (the cffi and fmu engines advancing one run through a grid of times)
+   core's frequency response from its Jacobian), loop_core (the closed loop's three
+   units stepped in process through the core library)
+4. steppers (the cffi and fmu engines advancing one run through a grid of times),
+   loop_runners (the loop's SSP through fmpy's SSP support, libcosim, one container
+   FMU, or loop_core)
 5. regime (the periodic regime of one configuration: Settings, REGIMES, find)
 6. scan, compare, validation, profile, plots, tube_response (the studies and their
    figures; tube_response: the core against Bergh and Tijdeman), loop_plots (the
    closed loop's figures)
-7. reproduce (the paper's figures 4-7), loop (a closed-loop run, and the frequency scan
-   beside the paper's algorithm)
-8. cli (the `pam` command: a module per subcommand on cli.common, none importing another)
+7. reproduce (the paper's figures 4-7), loop (a closed-loop run)
+8. loop_periodic (the closed loop's positioning point as a periodic orbit, by shooting)
+9. loop_scan (the closed loop's frequency scan beside the paper's algorithm, simulated
+   or periodic)
+10. cli (the `pam` command: a module per subcommand on cli.common, none importing
+    another)
 """
 
 __version__ = "0.2.0"

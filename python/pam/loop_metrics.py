@@ -55,9 +55,20 @@ class Positioning:
     force_ptp: float  # N
     kappa_ptp: float  # the contraction's swing, peak to peak
     window_start: float  # s
+    # how the positioning point was reached, and what shooting knows of it (as
+    # pam.analysis.Periodic records it): the residual of the period map (scaled as
+    # pam.regime.loop_map states), the largest Floquet multiplier's modulus, the
+    # periods after which the response repeats, and why it is flagged
+    regime: str = "simulate"
+    residual: float = math.nan
+    multiplier: float = math.nan
+    repeats: int = 1
+    note: str = ""
 
-    def row(self) -> dict[str, float]:
-        return {name: float(value) for name, value in asdict(self).items()}
+    def row(self) -> dict[str, float | str]:
+        """The numbers and the regime's name, for a CSV row (the note is prose)."""
+        return {name: value if isinstance(value, str) else float(value)
+                for name, value in asdict(self).items() if name != "note"}
 
 
 def window_bounds(t: np.ndarray, n: float, window: float = WINDOW,

@@ -16,7 +16,7 @@ from pam.loop_metrics import Positioning
 
 
 class Scanned(Protocol):
-    """What the scan figure reads of a pam.loop.LoopScan."""
+    """What the scan figure reads of a pam.loop_scan.LoopScan."""
 
     values: np.ndarray
     lines: tuple[str, ...]

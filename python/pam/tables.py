@@ -13,7 +13,7 @@ def write_columns(path: Path, columns: Mapping[str, Sequence[float] | np.ndarray
     """Numeric columns, one per key; results are written with fmt="%.17g", which
     round-trips a double exactly. A column of strings (e.g. the regime's name) is
     written as it is."""
-    raw = [np.asarray(c) for c in columns.values()]
+    raw = [np.atleast_1d(np.asarray(c)) for c in columns.values()]
     text = [c.dtype.kind in "US" for c in raw]
     if not any(text):
         data = np.column_stack([c.astype(float) for c in raw])

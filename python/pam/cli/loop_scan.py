@@ -11,8 +11,11 @@ import numpy as np
 
 from pam import loop_plots, regime
 from pam.cli import common
-from pam.loop import LINES, MODELS, Task, check, check_grid, loop_scan, scan_configs, snap
+from pam.loop import Task, check, check_grid, snap
 from pam.loop_metrics import WINDOW
+from pam.loop_periodic import TRANSIENT
+from pam.loop_runners import RUNNERS
+from pam.loop_scan import LINES, MODELS, REGIMES, loop_scan, scan_configs
 from pam.loop_system import LoopError, parse_sets
 from pam.regime import Settings
 from pam.tables import write_columns
@@ -30,7 +33,15 @@ DESCRIPTION = (
     "pam.fmu parameters on each line model: Model 1 against Model 2 (on the same "
     "pipeline), square valve, at the duty the Model 1 loop holds at that frequency; "
     "undesirable where |divergence| > --max-divergence (or it is NaN). Those runs reach "
-    f"their periodic regime as `pam scan`'s do: {regime.describe(Settings())}. Writes "
+    f"their periodic regime as `pam scan`'s do: {regime.describe(Settings())}. With "
+    "--regime periodic, each loop's positioning point is instead its periodic orbit, "
+    "solved for by shooting on the loop's PWM period map (the three units stepped in "
+    f"process as the runners step the FMUs), from {TRANSIENT:g} s simulated from rest or "
+    "from the neighbouring frequency's orbit; the numbers are taken over whole periods "
+    "of the orbit spanning the positioning window, the settling time is not measured "
+    "(NaN), and the paper's algorithm runs by shooting too: "
+    f"{regime.describe(Settings(regime='periodic'))}. The CSV records the regime, the "
+    "residual of the period map and the largest Floquet multiplier of every run. Writes "
     "loop_scan.csv and loop_scan.png.")
 
 
@@ -42,6 +53,13 @@ def configure(p: argparse.ArgumentParser) -> None:
                    metavar="HZ", help="highest frequency (default 200)")
     p.add_argument("--points", type=common.count, default=24,
                    help="frequencies, geometrically spaced (default 24)")
+    p.add_argument("--regime", choices=REGIMES, default="simulate",
+                   help="simulate: run the experiment (default); periodic: solve for the "
+                   "loop's periodic orbit by shooting")
+    p.add_argument("--runner", choices=tuple(RUNNERS), default="container",
+                   help="how a simulated run is made (default container; core: the units "
+                   "in process, the same numbers to the bit as fmpy-ssp on the "
+                   "container's clock); --regime periodic always steps them in process")
     common.add_max_divergence(p)
     common.add_executor(p)
 
@@ -69,19 +87,22 @@ def run(args: argparse.Namespace) -> None:
         values = frequencies(args.start, args.stop, args.points, args.step)
         # each configuration once, at the lowest frequency (the longest period)
         for _, _, config in scan_configs():
-            check(Task({**overrides, **config, "n": values[0]}, args.stop_time, args.step))
+            check(Task({**overrides, **config, "n": values[0]}, args.stop_time, args.step,
+                       args.runner))
     except LoopError as error:
         raise common.UsageError(str(error)) from None
     out = common.out_dir(args.out)
     began = time.perf_counter()
     with common.staged(out) as tmp:
         result = loop_scan(overrides, values, args.stop_time, args.step, where,
-                           max_divergence=args.max_divergence)
+                           max_divergence=args.max_divergence, regime=args.regime,
+                           runner=args.runner)
         write_columns(tmp / "loop_scan.csv", result.columns(), fmt="%.17g")
         loop_plots.scan(result, tmp / "loop_scan.png",
                         f"closed loop, {len(values)} frequencies, step {args.step:g} s")
     print(f"loop scan of n from {values[0]:.4g} to {values[-1]:.4g} Hz, {len(values)} "
-          f"frequencies x {len(LINES) * len(MODELS)} configurations: "
+          f"frequencies x {len(LINES) * len(MODELS)} configurations, regime "
+          f"{args.regime}: "
           f"{time.perf_counter() - began:.1f} s "
           f"wall on {where.describe()}")
     for line in LINES:
@@ -100,5 +121,15 @@ def run(args: argparse.Namespace) -> None:
               f"(median): {median(flagged)} where undesirable, {median(~flagged)} "
               f"elsewhere; Model 1 vibration {vibration.min():.3g} to {vibration.max():.3g}"
               f" um p-p; {unsettled} runs not periodic at the end")
+    if args.regime == "periodic":
+        runs = [p for points in result.points.values() for p in points]
+        print(f"loop orbits: residual at most {max(p.residual for p in runs):.1e}, largest "
+              f"|Floquet multiplier| {max(p.multiplier for p in runs):.4f}; "
+              + common.regime_line([(f"n = {n:.4g} Hz", c.a) for line in LINES
+                                    for n, c in zip(result.values, result.comparisons[line],
+                                                    strict=True)]
+                                   + [(f"n = {n:.4g} Hz", c.b) for line in LINES
+                                      for n, c in zip(result.values, result.comparisons[line],
+                                                      strict=True)]))
     common.done(out, ["loop_scan.csv", "loop_scan.png"])
 

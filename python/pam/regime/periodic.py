@@ -42,7 +42,8 @@ class Solved:
     cold: bool
 
 
-def _note(orbit: shooting.Orbit) -> str:
+def note_of(orbit: shooting.Orbit) -> str:
+    """Why an orbit is flagged ("" if it is not)."""
     if not orbit.converged:
         return f"no orbit found, residual {orbit.residual:.1e}"
     if orbit.periods > 1:
@@ -95,7 +96,7 @@ def _measure(cmap: CoreMap, orbit: shooting.Orbit, settings: Settings) -> Period
     out = cmap.sample(orbit.z, orbit.periods, k)
     y = out[settings.quantity]
     residual = float(np.abs((cmap.end_state() - orbit.z) / cmap.nominal).max())
-    note = _note(orbit)
+    note = note_of(orbit)
     periodic = orbit.converged and orbit.stable and orbit.periods == 1
     return Periodic(float(np.ptp(y)), periodic, orbit.evaluations + orbit.periods,
                     float(out["time"][-1]), float(y.mean()), regime="periodic",

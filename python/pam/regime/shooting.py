@@ -37,6 +37,9 @@ METHODS = ("auto", "dense", "krylov", "anderson")
 SUBHARMONIC_WARM = 8  # periods of k simulated before a Phi_kT orbit is solved for
 
 
+RESTART = 10.0  # Anderson's safeguard: a residual this many times the best one restarts it
+
+
 class PeriodMap(Protocol):
     """The state after `periods` forcing periods, from the state z at a period start."""
 
@@ -60,6 +63,10 @@ class Options:
     ritz_tol: float = 0.01  # Arnoldi stops when the largest Ritz values are this sure
     ritz_max: int = 30
     subharmonics: int = 3  # Phi_{kT} tried up to this k when the T-orbit is not stable
+    # Anderson stops when its step is below tol and, if this is set, ||Phi(u) - u|| is
+    # below it too: an accelerated step can be small far from the orbit when the map's
+    # slowest multiplier is near 1 (the closed loop's, 0.97 to 0.99)
+    residual_tol: float | None = None
 
 
 @dataclass(frozen=True)
@@ -233,11 +240,16 @@ def _anderson(g: _Scaled, u: np.ndarray, f: np.ndarray, opts: Options,
               ) -> tuple[np.ndarray, np.ndarray, bool]:
     """Anderson acceleration (type II, no damping) of u -> Phi(u). `seeds`, secant pairs
     (du, dr = (M - I) du), start the least-squares history, so that the slow
-    directions they span are known from the first step on."""
+    directions they span are known from the first step on. Safeguarded: an
+    extrapolated iterate at which the period integration fails (one off the physical
+    states: a negative pressure on a line with wall memory), or whose residual is more
+    than RESTART times the best one's, is replaced by a Picard step from the best
+    iterate, Phi of a physical state, and the history restarts there."""
     depth = opts.anderson_depth
     d_u = [] if seeds is None else list(seeds[0].T)
     d_r = [] if seeds is None else list(seeds[1].T)
     r = f - u
+    best = (_norm(r), u, f)
     converged = False
     for _ in range(opts.max_iterations * 4):
         if d_u:
@@ -246,13 +258,23 @@ def _anderson(g: _Scaled, u: np.ndarray, f: np.ndarray, opts: Options,
             u_new = u + r - (du + dr) @ gamma
         else:
             u_new = u + r
+        f_new = _try(g, u_new)
+        if d_u and (f_new is None or _norm(f_new - u_new) > RESTART * best[0]):
+            d_u, d_r = [], []
+            u, f = best[1], best[2]
+            r = f - u
+            u_new = f
+            f_new = _try(g, u_new)
+        if f_new is None:
+            break
         step = _norm(u_new - u)
-        f_new = g(u_new)
         r_new = f_new - u_new
         d_u.append(u_new - u)
         d_r.append(r_new - r)
         u, f, r = u_new, f_new, r_new
-        if step <= opts.tol:
+        if _norm(r) < best[0]:
+            best = (_norm(r), u, f)
+        if step <= opts.tol and (opts.residual_tol is None or _norm(r) <= opts.residual_tol):
             converged = True
             break
     return u, f, converged

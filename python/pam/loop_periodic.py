@@ -1,0 +1,171 @@
+"""The closed loop's positioning point as a periodic orbit (`pam loop-scan --regime
+periodic`): the orbit of the loop's PWM period map (pam.regime.loop_map, the three
+units stepped in process as the co-simulation runners step the FMUs), solved for by
+pam.regime.shooting, instead of a run of the whole experiment.
+
+A single point starts from TRANSIENT seconds simulated from rest, where the load is
+near its positioning point (and from RETRIES seconds if that gives no stable orbit);
+along a chain (one configuration at increasing PWM
+frequencies) each point starts from its neighbour's orbit, with its monodromy or its
+dominant direction, and falls back to the transient start if that does not give a
+stable orbit. The numbers are pam.loop_metrics' over whole periods of the orbit
+spanning the positioning window, so that they mean what a simulated run's mean; the
+settling time is NaN, since the orbit says nothing of the way there. An orbit that is
+unstable, repeats only every k periods, or was not found is reported not periodic,
+with the reason in the note.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pam import params
+from pam.loop import Task
+from pam.loop_core import LoopCore
+from pam.loop_metrics import WINDOW, Positioning, positioning
+from pam.regime import blas, shooting
+from pam.regime.core_map import Reduction
+from pam.regime.loop_map import LoopMap, section_periods
+from pam.regime.periodic import note_of
+
+# s from rest before a cold start: the default loop is within 10 % of its positioning
+# point's mean lift by then at every frequency of a default scan (docs/closed-loop.md).
+# Where shooting from there finds no stable orbit it starts again from longer runs: a
+# stiff loop (K_p = 40) still swings about its band at 0.5 s, too far for Newton
+TRANSIENT = 0.5
+RETRIES = (2.0, 8.0)
+# The units' solver tolerance for the orbits, tighter than their FMUs' default 1e-6: at
+# 1e-6 the lift's integration error (about 1e-6 of x, 70 nm) is 7 times the shooting
+# tolerance on it, so that Anderson wanders in that noise and stops up to 8 % off a
+# long run's vibration at the converged lines' 125 Hz; at 1e-8 it is 0.07 % off, and
+# it is found in fewer period integrations (tests/test_loop_periodic.py)
+RTOL = 1e-8
+# Anderson also waits for the residual ||Phi(u) - u||: with the loop's slowest
+# multiplier mu at 0.97 to 0.99 a small accelerated step is no sign of being close, the
+# distance to the orbit is about the residual / (1 - mu). 2e-5 (scaled) keeps it within
+# 2 nm of lift at mu = 0.99, three times the integration noise at RTOL: at the converged
+# lines' 125 Hz the vibration is then 0.04 % off a long run's from every start tried,
+# where the step alone stopped 0.8 % off from one of them
+OPTIONS = shooting.Options(residual_tol=2e-5)
+
+
+@dataclass(frozen=True)
+class LoopChain:
+    """Closed-loop runs that differ only in n, in increasing n (picklable)."""
+
+    tasks: tuple[Task, ...]
+    options: shooting.Options = field(default_factory=lambda: OPTIONS)
+    rtol: float = RTOL
+
+
+@dataclass
+class _Solved:
+    orbit: shooting.Orbit
+    red: Reduction
+
+
+def _solve(task: Task, opts: shooting.Options, rtol: float, previous: _Solved | None
+           ) -> tuple[LoopMap, _Solved]:
+    values = task.loop.unit_values()
+    pam = params.full(values["pam"])
+    red = previous.red if previous is not None else None
+    if previous is not None and previous.orbit.converged and previous.orbit.periods == 1:
+        cmap = LoopMap(values, task.step, rtol, section_periods(pam, 0.0), red)
+        if cmap.start().size == previous.orbit.z.size:
+            orbit = shooting.response(cmap, previous.orbit.z, opts,
+                                      memory=previous.orbit.memory)
+            if orbit.converged and orbit.stable:
+                return cmap, _Solved(orbit, cmap.red)
+        cmap.close()
+    # the orbit reported if no stable one is found: the first that converged (an
+    # unstable one says more than a failed retry), else the last attempt's
+    kept: tuple[LoopMap, shooting.Orbit] | None = None
+    for transient in (TRANSIENT, *RETRIES):
+        cmap = LoopMap(values, task.step, rtol, section_periods(pam, transient), red)
+        orbit = shooting.response(cmap, cmap.start(), opts)
+        red = cmap.red
+        if orbit.converged and orbit.stable:
+            if kept is not None:
+                kept[0].close()
+            return cmap, _Solved(orbit, red)
+        if kept is None or (orbit.converged and not kept[1].converged):
+            if kept is not None:
+                kept[0].close()
+            kept = (cmap, orbit)
+        else:
+            cmap.close()
+    assert kept is not None
+    return kept[0], _Solved(kept[1], red)
+
+
+def _measure(cmap: LoopMap, solved: _Solved, x_target: float) -> Positioning:
+    orbit = solved.orbit
+    periods = orbit.periods * max(1, math.ceil(WINDOW * cmap.n / orbit.periods - 1e-9))
+    trace = cmap.sample(orbit.z, periods)
+    end = cmap.reduce(cmap.loop.save())
+    repeat = cmap(orbit.z, orbit.periods) if periods != orbit.periods else end
+    residual = float(np.abs((repeat - orbit.z) / cmap.nominal).max())
+    found = positioning(trace, cmap.n, x_target, window=WINDOW, t0=cmap.t)
+    return dataclasses.replace(
+        found, settling_time=math.nan,
+        periodic=orbit.converged and orbit.stable and orbit.periods == 1,
+        regime="periodic", residual=residual, multiplier=orbit.largest,
+        repeats=orbit.periods, note=note_of(orbit))
+
+
+def solve_chain(chain: LoopChain) -> list[Positioning]:
+    """Every run of the chain, each from the orbit of the one before. The tasks are not
+    checked here (pam.loop.check instantiates the FMUs: the caller does it once per
+    configuration, as pam loop-scan does); a value the units refuse is a CoreError."""
+    out: list[Positioning] = []
+    previous: _Solved | None = None
+    with blas.one_thread():
+        for task in chain.tasks:
+            cmap, solved = _solve(task, chain.options, chain.rtol, previous)
+            try:
+                out.append(_measure(cmap, solved, task.loop.values["x_target"]))
+            finally:
+                cmap.close()
+            previous = solved
+    return out
+
+
+def run_point(task: Task) -> Positioning:
+    # module-level, so that process pools and Dask can pickle it
+    return solve_chain(LoopChain((task,)))[0]
+
+
+def long_run(task: Task, rtol: float = RTOL) -> Positioning:
+    """The reference for an orbit: the same loop run from rest for task.stop_time, the
+    units in process (which equals the co-simulated FMUs to the bit at the same
+    tolerance: tests/test_loop_core.py) at the orbits' tolerance."""
+    loop = task.loop
+    with LoopCore(loop.unit_values(), task.step, rtol) as core:
+        first = core.read()
+        trace = np.concatenate([first, core.advance(round(task.stop_time / task.step))])
+    return positioning(trace, loop.n, loop.values["x_target"])
+
+
+def long_job(task: Task) -> Positioning:
+    # module-level, so that process pools and Dask can pickle it
+    return long_run(task)
+
+
+def chains_of(tasks: Sequence[Task], size: int) -> list[list[int]]:
+    """Indices of `tasks` in chains: equal but for n, in increasing n, cut into pieces of
+    at most `size`."""
+    groups: dict[str, list[int]] = {}
+    for i, task in enumerate(tasks):
+        rest = {k: v for k, v in task.overrides.items() if k != "n"}
+        key = repr((sorted(rest.items()), task.step, task.runner))
+        groups.setdefault(key, []).append(i)
+    out = []
+    for members in groups.values():
+        members.sort(key=lambda i: tasks[i].loop.n)
+        out += [members[k:k + size] for k in range(0, len(members), size)]
+    return out
