@@ -37,8 +37,8 @@ static const struct {
 static const struct {
     int unit;
     const char *output;
-} TRACE[PAM_LOOP_TRACE - 1] = {{PAM_LOOP_MUSCLE, "x"}, {PAM_LOOP_CONTROLLER, "duty"},
-                               {PAM_LOOP_PAM, "p2"},   {PAM_LOOP_MUSCLE, "F"},
+} TRACE[PAM_LOOP_TRACE - 1] = {{PAM_LOOP_MUSCLE, "x"},     {PAM_LOOP_CONTROLLER, "duty"},
+                               {PAM_LOOP_PAM, "p2"},       {PAM_LOOP_MUSCLE, "F"},
                                {PAM_LOOP_MUSCLE, "kappa"}, {PAM_LOOP_MUSCLE, "v"}};
 
 struct pam_loop {
@@ -89,7 +89,8 @@ static void read_all(pam_loop *loop)
 
 static void pass_on(pam_loop *loop)
 {
-    for (int i = 0; i < NPASS; ++i) loop->passed[i] = loop->out[LINKS[i].from][loop->output_index[i]];
+    for (int i = 0; i < NPASS; ++i)
+        loop->passed[i] = loop->out[LINKS[i].from][loop->output_index[i]];
 }
 
 void pam_loop_free(pam_loop *loop)
@@ -114,10 +115,11 @@ static int configure(pam_loop *loop, int count, const int *units, const int *row
     for (int i = 0; i < count; ++i) {
         const int u = units[i];
         if (u < 0 || u >= PAM_LOOP_UNITS)
-            return fail(msg, msg_len, "value %d: unit %d is not 0 (pam), 1 (muscle) or 2 (controller)",
-                        i, u);
+            return fail(msg, msg_len,
+                        "value %d: unit %d is not 0 (pam), 1 (muscle) or 2 (controller)", i, u);
         if (rows[i] < 0 || rows[i] >= CLASSES[u]->nvars)
-            return fail(msg, msg_len, "value %d: row %d is not a variable of unit %d", i, rows[i], u);
+            return fail(msg, msg_len, "value %d: row %d is not a variable of unit %d", i, rows[i],
+                        u);
         if (fmu_config_set(CLASSES[u], loop->config[u], rows[i], values[i], why, sizeof why))
             return fail(msg, msg_len, "unit %d: %s", u, why);
     }
