@@ -8,7 +8,7 @@
    2 local workers end to end (pool start included, as `pam scan` prints it) and on 2
    already started workers (the compute alone); target <= 0.5 s on 2 cores;
 3. the same with converged lines N_L = N_0 = 32; target <= 20 s;
-4. what a closed-loop scan of 100 frequencies would cost.
+4. the closed-loop scan of 100 frequencies (bench/loop_scan.py); target <= 30 s.
 Medians of --reps runs (the N = 32 scans run once each). With --profile, or where a
 target is missed, cProfile of the periodic scan says where its time goes.
 """
@@ -159,38 +159,21 @@ def _profile(base: dict[str, float], everything: bool = True) -> str:
     if not everything:  # low and high frequencies of both models
         half = len(items) // 2
         items = [items[0], items[half - 1], items[half], items[-1]]
+    return profiled(task, items, 12)
+
+
+def profiled(task: Callable, items: list, top: int) -> str:
+    """cProfile of task(item) for every item, serial: the `top` lines by tottime."""
     prof = cProfile.Profile()
     prof.enable()
     for item in items:
         task(item)
     prof.disable()
     out = io.StringIO()
-    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(12)
+    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(top)
     keep = [line for line in out.getvalue().splitlines()
             if line.strip() and not line.startswith(("   Ordered", "   List"))]
     return "\n".join(line.replace(str(ROOT) + "/", "") for line in keep)
-
-
-def closed_loop(cpu: float, periods: int, points: int) -> list[str]:
-    """From the measured one-cell scan: the cost of a period integration of pam's core
-    through core.Run, and the period integrations a loop's orbit would need."""
-    per_period = cpu / periods
-    dim = 6 + 2 + 1  # pam's reduced state, the muscle's position and velocity, a controller state
-    per_point = dim + 3  # the monodromy's columns, the base, a Newton step, the sample
-    in_process = points * per_point * per_period * 1.5  # the two small units: +50 %
-    fmi = points * per_point * (64 * 3 * 0.1e-3 + 3 * 0.2e-3)
-    return ["## A closed-loop scan of 100 frequencies", "",
-            f"Measured above: {1e3 * per_period:.3f} ms per period integration of pam's core "
-            f"(the periodic scan's CPU seconds over its period integrations, Python "
-            f"included). "
-            f"The loop's period map (pam, muscle, controller over one PWM period, the duty "
-            f"latched at its start) has about {dim} coordinates, so the dense method "
-            f"applies: about {per_point} period integrations per frequency along a chain. "
-            f"With the three cores stepped in process through C APIs like core.Run.flow, "
-            f"100 frequencies: about {in_process:.2f} s on one core. Co-simulated through "
-            f"fmpy instead (a doStep of each FMU per communication point, 64 a period, "
-            f"about 0.1 ms each in Python, and fmi2Get/SetFMUstate of the three at every "
-            f"period start): about {fmi:.0f} s.", ""]
 
 
 def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tuple]]:
@@ -208,11 +191,13 @@ def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tu
         targets.append((f"periodic regime, {title}", goal, stats["two_cores"],
                         f"CPU of the runs / 2; {stats['warm_wall']:.3g} s wall on 2 warm "
                         "workers"))
-        if base is SQUARE:
-            sections.append(("Periodic regime: what a closed-loop scan of 100 frequencies "
-                             "would cost (estimate, not run)", "\n".join(closed_loop(
-                                 stats["periodic_cpu"], int(stats["periodic_periods"]),
-                                 100)[2:]).strip()))
+    from loop_scan import section as loop_section  # it imports this module's helpers
+
+    lines, two_cores = loop_section(100, 8)
+    sections.append(("Periodic against simulated regime: the closed-loop scan of 100 "
+                     "frequencies", "\n".join(lines).strip()))
+    targets.append(("periodic regime, the closed-loop scan of 100 frequencies (pam "
+                    "loop-scan)", 30.0, two_cores, "wall on 2 workers, the whole scan"))
     return sections, targets
 
 
@@ -227,8 +212,9 @@ def main() -> None:
     lines, stats = scan_section("The 200-frequency x 2-model scan, Fig. 4b geometry, "
                                 "square valve", SQUARE, args.reps, 0.5, args.profile)
     print("\n".join(lines), flush=True)
-    print("\n".join(closed_loop(stats["periodic_cpu"], int(stats["periodic_periods"]),
-                                100)), flush=True)
+    from loop_scan import section as loop_section
+
+    print("\n".join(loop_section(100, 8)[0]), flush=True)
     if not args.skip_n32:
         lines, _ = scan_section("The same scan with N_L = N_0 = 32", N32, 1, 20.0,
                                 args.profile, serial_too=False)

@@ -180,5 +180,23 @@ def render(results: Mapping) -> str:
         "",
         "![map](figures/map-periodic/map.png)",
         "",
+        "## The closed loop",
+        "",
+        "`pam loop-scan --regime periodic` solves for the closed loop's positioning point "
+        "the same way, on the loop's own PWM period map (`python/pam/regime/loop_map.py`): "
+        "pam.fmu's, muscle.fmu's and controller.fmu's units stepped in one process by the "
+        "co-simulation runners' scheme (`c_src/pam_loop.c`, `python/pam/loop_core.py`), "
+        "whose state at a period start, the three units' and the values passed between "
+        "them, is the map's: pam's state reduced as above, the muscle's lift and "
+        "velocity (scaled by 0.1 mm and 1 mm/s), the values passed and the controller's "
+        "own, the times the section's. Two things differ from pam's own map, both "
+        "measured (`tests/test_loop_periodic.py`): the loop's slowest multipliers are "
+        "0.97 to 0.99, so Anderson also waits for the residual ||Phi_T(x) - x|| to be "
+        "below 2e-5 before it stops; and the units run at rtol 1e-8, since at 1e-6 the "
+        "lift's integration noise (1e-6 of the lift, 70 nm) is larger than the tolerance "
+        "on it, and the orbit's vibration lands up to 8 % off a long run's. A cold start "
+        "simulates 0.5 s from rest first (2 s and 8 s if that gives no stable orbit). The "
+        "scan against 10 s runs is docs/closed-loop.md, section 10.",
+        "",
     ]
     return "\n".join(lines)

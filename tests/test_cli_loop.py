@@ -167,6 +167,26 @@ def test_loop_scan_solves_for_the_loops_orbits(tmp_path, capsys):
 
 
 @pytest.mark.slow
+def test_the_loops_orbits_on_dask_are_the_local_ones():
+    from dask.distributed import LocalCluster
+
+    from pam.executor import Executor
+    from pam.loop_scan import loop_scan
+    from pam.loop_system import STEP, STOP_TIME
+
+    values = [50.0, 100.0]
+    local = loop_scan({}, values, STOP_TIME, STEP, Executor(1, progress=False),
+                      regime="periodic")
+    with LocalCluster(n_workers=1, threads_per_worker=2, processes=False,
+                      dashboard_address=None) as cluster:
+        remote = loop_scan({}, values, STOP_TIME, STEP,
+                           Executor(dask=cluster.scheduler_address, progress=False),
+                           regime="periodic")
+    for name, column in local.columns().items():
+        np.testing.assert_array_equal(remote.columns()[name], column, err_msg=name)
+
+
+@pytest.mark.slow
 def test_pam_loop_runs_the_units_in_process(tmp_path):
     assert main(["loop", "--runner", "core", *QUICK, "--out", str(tmp_path / "core")]) == 0
     assert main(["loop", "--runner", "fmpy-ssp", *QUICK, "--out", str(tmp_path / "ssp")]) == 0
