@@ -143,6 +143,9 @@ def render(out: Path) -> None:
     rel = out.relative_to(REPO / "docs") if out.is_relative_to(REPO / "docs") else out
     doc_blocks.write(DOC, "orifice-laws", "scripts/make_ablation.py",
                      orifice_section(orifice, rel))
+    # whether a scan with the wall memories was brought to its regime by the simulated
+    # rule, which stops before their slow modes have settled
+    early = any(",simulate," in path.read_text() for path in out.glob("scan_*_[cde].csv"))
     doc_blocks.write(DOC, "ablation", "scripts/make_ablation.py",
-                     ablation_section(found, cases, runs, rel))
+                     ablation_section(found, cases, runs, rel, early))
     print(f"wrote {DOC.relative_to(REPO)} (sections 11, 12) and {out}")

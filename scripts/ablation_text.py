@@ -133,7 +133,8 @@ def _bands(c: dict[str, np.ndarray]) -> list[tuple[float, float]]:
     return bands(c["n"], c["undesirable"] == 1)
 
 
-def ablation_section(found: dict, cases: dict, runs: dict, rel: Path) -> str:
+def ablation_section(found: dict, cases: dict, runs: dict, rel: Path,
+                     early: bool = False) -> str:
     from ablation_words import words
 
     tables = {f"cases {w}": cases_table(rows, w) for w, rows in cases.items()}
@@ -141,4 +142,4 @@ def ablation_section(found: dict, cases: dict, runs: dict, rel: Path) -> str:
     return "\n".join(words(found, cases, runs, tables, rel, {
         "b": B_VALVE, "switching": SWITCHING, "segments": SEGMENTS,
         "max_divergence": MAX_DIVERGENCE, "rule": RepeatRule().describe(),
-        "c_fig6": iso_conductance(0.016, 18.0, 287.0)})) + "\n"
+        "c_fig6": iso_conductance(0.016, 18.0, 287.0), "early": early})) + "\n"

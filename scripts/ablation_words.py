@@ -88,6 +88,26 @@ def _cases_words(rows: dict[str, np.ndarray], waveform: str) -> list[str]:
     return [f"- {waveform}: " + " ".join(lines)]
 
 
+# What the simulated rule does to the levels with wall memory, measured against runs
+# simulated to 4 s and against the periodic regime (docs/periodic.md)
+EARLY = [
+    "**Caveat: the scans and cases of levels (c) to (e) below were reached by the "
+    "simulated rule, which stops too early there.** The wall memories add slow modes "
+    "(Floquet multipliers up to 0.98 per PWM period), so that a period repeats the one "
+    "before within the rule's 0.5 % while the amplitude is still moving. Measured at the "
+    "Fig. 4b geometry, square valve, against the same runs simulated to 4 s: at 40 Hz, "
+    "level (c), the rule's Model 1 amplitude is 2.6 % and its Model 2 amplitude 5.3 % "
+    "above the 4 s run's, at level (e) Model 1 2.1 %; at 100 Hz, level (e), Model 1 "
+    "21 % above (152.9 against 126.8 kPa). The periodic regime (shooting) is within "
+    "0.2 % of the 4 s runs at those points where it finds the orbit. The scans are "
+    "being regenerated with `scripts/make_ablation.py --regime periodic` (shooting, and "
+    "a 4 s run wherever shooting finds no orbit); until then the amplitudes of levels "
+    "(c) to (e) carry errors of a few per cent, up to 21 %, and the bands near their "
+    "edges with them.",
+    "",
+]
+
+
 def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], rel: Path,
           k: dict) -> list[str]:
     text = [
@@ -100,6 +120,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         "points), with pam.scan's engine (`scan_pairs`, `compare_many`, `ScanResult`) on "
         "2 worker processes:",
         "",
+        *(EARLY if k.get("early") else []),
         "- (a) the paper's models: `N_L` = `N_0` = 1, `friction` = 1, `capacitance` = 1, "
         "`orifice_S` = `orifice_1` = 1, `t_open` = `t_close` = 0;",
         f"- (b) converged lines with the paper's laws: Model 1 `N_L` = `N_0` = "

@@ -25,6 +25,7 @@ import argparse
 import datetime
 import json
 import math
+import pickle
 import sys
 import time
 from collections.abc import Mapping
@@ -36,9 +37,11 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
 
 from pam import core, params  # noqa: E402
+from pam.analysis import Comparison, Periodic  # noqa: E402
 from pam.cases import PAPER_CASES  # noqa: E402
 from pam.executor import Executor  # noqa: E402
-from pam.regime import Settings, find  # noqa: E402
+from pam.regime import Settings  # noqa: E402
+from pam.regime.long_run import long_comparisons  # noqa: E402
 from pam.scan import ScanResult, Sides, compare_many, model_pair, scan_pairs  # noqa: E402
 from pam.tables import write_columns  # noqa: E402
 
@@ -53,6 +56,9 @@ RHO0, T0 = 1.185, 293.15
 # throat
 B_VALVE = 0.3
 SWITCHING = 2e-3  # s, a fast direct-acting solenoid valve of this size
+# s simulated where shooting finds no orbit: the slowest multiplier met with the wall
+# memories, 0.98 per period at 100 Hz, has decayed to 1e-9 by then
+FALLBACK = 4.0
 CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
 LEVELS = ("a", "b", "c", "d", "e")
 LABELS = {"a": "(a) the paper's one-cell models",
@@ -107,23 +113,61 @@ def _cost(columns: Mapping[str, np.ndarray], wall: float, workers: int) -> dict:
 
 
 def run_scan(out: Path, waveform: str, name: str, values: list[float],
-             where: Executor) -> None:
+             where: Executor, settings: Settings, chunk: int = 20) -> None:
+    """The scan of one level, measured `chunk` points at a time; each chunk is kept in a
+    pickle beside the CSV until the scan is whole, so that an interrupted scan goes on
+    from its last whole chunk (the full-option scans run for hours)."""
     path = out / f"scan_{waveform}_{name}.csv"
+    partial = path.with_suffix(".partial.pkl")
     base = {"waveform": WAVEFORMS[waveform]}
     common, sides = level(name, base)
-    began = time.perf_counter()
-    pairs = scan_pairs({**base, **common}, "n", values, sides)
-    points = compare_many(pairs, Settings(), where, f"scan {waveform} {name}")
-    result = ScanResult("n", np.asarray(values), points)
-    wall = time.perf_counter() - began
-    columns = result.columns()
+    done: dict = pickle.loads(partial.read_bytes()) if partial.exists() else {}
+    if done.get("values") != values:
+        done = {"values": values, "points": [], "wall_s": 0.0}
+    while len(done["points"]) < len(values):
+        began = time.perf_counter()
+        part = values[len(done["points"]):len(done["points"]) + chunk]
+        pairs = scan_pairs({**base, **common}, "n", part, sides)
+        found = compare_many(pairs, settings, where,
+                             f"scan {waveform} {name} from {part[0]:.4g} Hz", along="n")
+        done["points"] += _long_where_no_orbit(pairs, found, settings, where)
+        done["wall_s"] += time.perf_counter() - began
+        partial.write_bytes(pickle.dumps(done))
+    result = ScanResult("n", np.asarray(values), done["points"])
+    # the regime of each side: where shooting found no orbit a side was simulated
+    columns = {**result.columns(), "regime1": np.array([p.a.regime for p in done["points"]]),
+               "regime2": np.array([p.b.regime for p in done["points"]])}
     write_columns(path, columns, fmt="%.17g")
-    _record(out, f"scan {waveform} {name}", {**_cost(columns, wall, where.workers),
+    _record(out, f"scan {waveform} {name}", {**_cost(columns, done["wall_s"], where.workers),
                                         "bands": result.bands(), "overrides": common})
-    print(f"scan {waveform} {name}: {wall:.0f} s, bands {result.bands()}", flush=True)
+    partial.unlink()
+    print(f"scan {waveform} {name}: {done['wall_s']:.0f} s, bands {result.bands()}",
+          flush=True)
 
 
-def run_cases(out: Path, waveform: str, where: Executor) -> None:
+def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
+                         where: Executor) -> list[Comparison]:
+    """The periodic regime's points where shooting found no orbit, simulated to FALLBACK
+    seconds instead (their regime column says so): with the wall memories the slowest
+    multipliers reach 0.98 per period, and the map is too far from linear for Anderson
+    at some frequencies; a long run settles where shooting does not."""
+    failed = [i for i, c in enumerate(found) if _no_orbit(c.a) or _no_orbit(c.b)]
+    if not failed:
+        return found
+    again = long_comparisons([pairs[i] for i in failed], settings, where, FALLBACK,
+                             "long runs where shooting found no orbit")
+    out = list(found)
+    for i, c in zip(failed, again, strict=True):
+        out[i] = Comparison(c.a if _no_orbit(found[i].a) else found[i].a,
+                            c.b if _no_orbit(found[i].b) else found[i].b, c.near_zero)
+    return out
+
+
+def _no_orbit(side: Periodic) -> bool:
+    return side.regime == "periodic" and side.note.startswith("no orbit")
+
+
+def run_cases(out: Path, waveform: str, where: Executor, settings: Settings) -> None:
     """Every paper case (its geometry; the sine of the paper, or the square PWM at the
     default duty) at every level, in one batch."""
     keys, pairs = [], []
@@ -134,7 +178,8 @@ def run_cases(out: Path, waveform: str, where: Executor) -> None:
             keys.append((case, name))
             pairs.append(model_pair({**base, **common}, sides))
     began = time.perf_counter()
-    points = compare_many(pairs, Settings(), where, f"cases {waveform}")
+    points = _long_where_no_orbit(pairs, compare_many(pairs, settings, where,
+                                                      f"cases {waveform}"), settings, where)
     wall = time.perf_counter() - began
     columns = {"case": [CASES.index(c) for c, _ in keys],
                "level": [LEVELS.index(n) for _, n in keys],
@@ -144,7 +189,9 @@ def run_cases(out: Path, waveform: str, where: Executor) -> None:
                "periodic1": [p.a.periodic for p in points],
                "periodic2": [p.b.periodic for p in points],
                "settled1_s": [p.a.time for p in points],
-               "settled2_s": [p.b.time for p in points]}
+               "settled2_s": [p.b.time for p in points],
+               "regime1": np.array([p.a.regime for p in points]),
+               "regime2": np.array([p.b.regime for p in points])}
     write_columns(out / f"cases_{waveform}.csv", columns, fmt="%.17g")
     _record(out, f"cases {waveform}", {**_cost(columns, wall, where.workers), "cases": CASES,
                                   "levels": list(levels_for(waveform))})
@@ -220,35 +267,16 @@ def convergence(out: Path, where: Executor) -> None:
     _record(out, "convergence", {"wall_s": time.perf_counter() - began})
 
 
-def costs(out: Path, n_list: tuple[float, ...] = (5.0, 40.0, 200.0)) -> None:
-    """CPU seconds per simulated second of single runs, in this process (CPU time, not
-    wall: the machine is shared), at the Fig. 4b geometry: levels (b) to (e), both
-    models, the waveforms each level runs under, at a few n."""
-    rows: dict[str, list[float]] = {k: [] for k in ("waveform", "level", "model", "n",
-                                                    "simulated_s", "cpu_s")}
-    for waveform in WAVEFORMS:
-        base = {"waveform": WAVEFORMS[waveform]}
-        for name in levels_for(waveform)[1:]:
-            common, sides = level(name, base)
-            for n in n_list:
-                for config in model_pair({**base, **common, "n": n}, sides):
-                    began = time.process_time()
-                    result = find(config, Settings())
-                    for key, value in (("waveform", WAVEFORMS[waveform]),
-                                       ("level", LEVELS.index(name)),
-                                       ("model", config["model"]), ("n", n),
-                                       ("simulated_s", result.time),
-                                       ("cpu_s", time.process_time() - began)):
-                        rows[key].append(value)
-    write_columns(out / "costs.csv", rows, fmt="%.10g")
-
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--waveform", nargs="+", choices=tuple(WAVEFORMS),
                         default=list(WAVEFORMS))
     parser.add_argument("--points", type=int, default=200)
+    parser.add_argument("--levels", nargs="+", choices=LEVELS, default=list(LEVELS),
+                        help="the fidelity levels whose scans are run")
+    parser.add_argument("--regime", choices=("simulate", "periodic"), default="simulate",
+                        help="how the scans reach the periodic regime (pam scan --regime)")
     parser.add_argument("--out", type=Path, default=OUT)
     parser.add_argument("--resume", action="store_true",
                         help="keep the CSVs already written, run the others")
@@ -265,14 +293,14 @@ def main() -> None:
         values = [float(v) for v in np.linspace(5.0, 200.0, args.points)]
         for waveform in args.waveform:
             if not (args.resume and (out / f"cases_{waveform}.csv").exists()):
-                run_cases(out, waveform, where)
+                run_cases(out, waveform, where, Settings(regime=args.regime))
             for name in levels_for(waveform):
-                if not (args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
-                    run_scan(out, waveform, name, values, where)
+                if name in args.levels and not (
+                        args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
+                    run_scan(out, waveform, name, values, where,
+                             Settings(regime=args.regime))
         if not (args.resume and (out / "convergence.csv").exists()):
             convergence(out, where)
-        if not (args.resume and (out / "costs.csv").exists()):
-            costs(out)
     from ablation_report import render
 
     render(out)
