@@ -5,14 +5,13 @@ pam.regime.shooting, instead of a run of the whole experiment.
 
 A single point starts from TRANSIENT seconds simulated from rest, where the load is
 near its positioning point (and from RETRIES seconds if that gives no stable orbit);
-along a chain (one configuration at increasing PWM
-frequencies) each point starts from its neighbour's orbit, with its monodromy or its
-dominant direction, and falls back to the transient start if that does not give a
-stable orbit. The numbers are pam.loop_metrics' over whole periods of the orbit
-spanning the positioning window, so that they mean what a simulated run's mean; the
-settling time is NaN, since the orbit says nothing of the way there. An orbit that is
-unstable, repeats only every k periods, or was not found is reported not periodic,
-with the reason in the note.
+along a chain (one configuration at increasing PWM frequencies) each point starts from
+its neighbour's orbit, with its monodromy or its dominant direction, and falls back to
+the transient start if that does not give a stable orbit. The numbers are
+pam.loop_metrics' over whole periods of the orbit spanning the positioning window, so
+that they mean what a simulated run's mean; the settling time is NaN, since the orbit
+says nothing of the way there. An orbit that is unstable, repeats only every k
+periods, or was not found is reported not periodic, with the reason in the note.
 """
 
 from __future__ import annotations
@@ -33,24 +32,24 @@ from pam.regime.core_map import Reduction
 from pam.regime.loop_map import LoopMap, section_periods
 from pam.regime.periodic import note_of
 
-# s from rest before a cold start: the default loop is within 10 % of its positioning
-# point's mean lift by then at every frequency of a default scan (docs/closed-loop.md).
-# Where shooting from there finds no stable orbit it starts again from longer runs: a
-# stiff loop (K_p = 40) still swings about its band at 0.5 s, too far for Newton
+# s from rest before a cold start: by then the default loop's period-mean lift is
+# within 5 to 11 % of its positioning point's (measured at 10, 40 and 150 Hz), close
+# enough for shooting. Where that finds no stable orbit it starts again from longer
+# runs: a stiff loop (K_p = 40) still swings about its band at 0.5 s
 TRANSIENT = 0.5
 RETRIES = (2.0, 8.0)
 # The units' solver tolerance for the orbits, tighter than their FMUs' default 1e-6: at
 # 1e-6 the lift's integration error (about 1e-6 of x, 70 nm) is 7 times the shooting
 # tolerance on it, so that Anderson wanders in that noise and stops up to 8 % off a
 # long run's vibration at the converged lines' 125 Hz; at 1e-8 it is 0.07 % off, and
-# it is found in fewer period integrations (tests/test_loop_periodic.py)
+# found in fewer period integrations (tests/test_loop_periodic.py)
 RTOL = 1e-8
 # Anderson also waits for the residual ||Phi(u) - u||: with the loop's slowest
 # multiplier mu at 0.97 to 0.99 a small accelerated step is no sign of being close, the
-# distance to the orbit is about the residual / (1 - mu). 2e-5 (scaled) keeps it within
-# 2 nm of lift at mu = 0.99, three times the integration noise at RTOL: at the converged
-# lines' 125 Hz the vibration is then 0.04 % off a long run's from every start tried,
-# where the step alone stopped 0.8 % off from one of them
+# distance to the orbit is about the residual / (1 - mu). 2e-5 (scaled: 2 nm of lift,
+# three times its integration noise at RTOL) keeps that within 0.2 um at mu = 0.99: at
+# the converged lines' 125 Hz the vibration is then within 0.1 % of a long run's from
+# every start tried, where the step alone stopped 0.8 % off from one of them
 OPTIONS = shooting.Options(residual_tol=2e-5)
 
 

@@ -6,7 +6,9 @@ transient period by period until a whole period repeats (pam.regime.simulate);
 `periodic` solves for the orbit of the PWM period map by Newton shooting
 (pam.regime.periodic, on the numerics of pam.regime.shooting, which any period map can
 use). A regime that can continue from one configuration to its neighbour also has
-`find_chain`; scans hand it whole chains (`chains`, `run_chain`).
+`find_chain`; scans hand it whole chains (`chains`, `run_chain`). The closed loop's
+period map (pam.regime.loop_map) is another such map, which pam.loop_periodic solves
+with the same numerics.
 """
 
 from __future__ import annotations
