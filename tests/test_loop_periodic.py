@@ -11,6 +11,9 @@ from pam.loop_metrics import Positioning
 from pam.loop_periodic import LoopChain, long_run, run_point, solve_chain
 from pam.loop_system import STOP_TIME
 
+# Slow tier: about a minute of period integrations, converged lines at rtol 1e-8 among them.
+pytestmark = pytest.mark.slow
+
 
 def simulated(overrides: dict[str, float], seconds: float, rtol: float = 1e-8
               ) -> Positioning:
