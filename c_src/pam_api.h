@@ -106,10 +106,13 @@ int pam_loop_var_find(int unit, const char *name);
 pam_loop *pam_loop_create(int count, const int *units, const int *rows, const double *values,
                           double step, double rtol, char *msg, size_t msg_len);
 /* `steps` steps; rows (NULL: none kept) receives a trace row after each. 0, or -1 with a
- * message and *n_done the steps made. */
+ * message and *n_done the steps made. A step that fails with some units past its start
+ * leaves them at different times: every later advance is refused until a restore. */
 int pam_loop_advance(pam_loop *loop, long steps, double *rows, long *n_done, char *msg,
                      size_t msg_len);
-/* the trace row of the loop's current point */
+/* the trace row of the loop's current point; right after a restore, the outputs that
+ * follow an input at once (muscle.F, a due controller.duty) are those of the inputs the
+ * units hold, not of the saved point (the next step sets them from the passed values) */
 void pam_loop_read(const pam_loop *loop, double *row);
 /* The loop's state at its current point: [k, the three values passed (into pam.duty,
  * muscle.p, controller.x), then each unit's FMU-state primary data from offsets[unit]]
@@ -118,7 +121,8 @@ void pam_loop_read(const pam_loop *loop, double *row);
  * NULL. */
 int pam_loop_state_size(const pam_loop *loop, int *offsets);
 void pam_loop_save(const pam_loop *loop, double *state);
-/* every unit's restore checks; 0, or -1 with a message naming the part refused */
+/* every unit's restore checks, and each unit's time against the step index; 0, or -1
+ * with a message naming the part refused and the loop as it was */
 int pam_loop_restore(pam_loop *loop, const double *state, char *msg, size_t msg_len);
 void pam_loop_free(pam_loop *loop);
 

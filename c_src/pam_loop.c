@@ -17,6 +17,7 @@
 #include "muscle_config.h"
 #include "pam_api.h"
 #include "pam_config.h"
+#include "pam_ode.h"
 
 enum { PASS_DUTY, PASS_P, PASS_X, NPASS }; /* the values passed: into pam, muscle, controller */
 /* the state: the step index, the passed values, then each unit's primary data */
@@ -48,6 +49,9 @@ struct pam_loop {
     double step, passed[NPASS];
     double out[PAM_LOOP_UNITS][FMU_MAX_OUTPUTS];
     long long k;
+    /* a step failed with the units at different times: no step until a restore */
+    int failed;
+    double *scratch; /* the state before a restore, put back if the restore is refused */
     char error[256]; /* the last error a unit logged */
 };
 
@@ -100,6 +104,7 @@ void pam_loop_free(pam_loop *loop)
         if (loop->unit[u]) CLASSES[u]->destroy(loop->unit[u]);
         free(loop->config[u]);
     }
+    free(loop->scratch);
     free(loop);
 }
 
@@ -132,12 +137,18 @@ static int configure(pam_loop *loop, int count, const int *units, const int *row
 pam_loop *pam_loop_create(int count, const int *units, const int *rows, const double *values,
                           double step, double rtol, char *msg, size_t msg_len)
 {
-    if (count < 0 || (count > 0 && (!units || !rows || !values))) {
+    if (count < 0) {
+        fail(msg, msg_len, "count = %d is not accepted: it must be >= 0", count);
+        return NULL;
+    }
+    if (count > 0 && (!units || !rows || !values)) {
         fail(msg, msg_len, "count = %d with a NULL array", count);
         return NULL;
     }
-    if (!(isfinite(step) && step > 0.0)) {
-        fail(msg, msg_len, "step = %g is not accepted: it must be > 0", step);
+    /* a step within the units' drift allowance would be taken as no step at all */
+    if (!(isfinite(step) && step > pam_time_tol(0.0))) {
+        fail(msg, msg_len, "step = %g is not accepted: it must be finite and > %g s", step,
+             pam_time_tol(0.0));
         return NULL;
     }
     if (!(rtol > 0.0 && rtol < 1.0)) {
@@ -154,12 +165,21 @@ pam_loop *pam_loop_create(int count, const int *units, const int *rows, const do
         pam_loop_free(loop);
         return NULL;
     }
+    int missing = 0;
     for (int i = 0; i < NPASS; ++i) {
         loop->input_row[i] = pam_loop_var_find(LINKS[i].into, LINKS[i].input);
         loop->output_index[i] = output_index(CLASSES[LINKS[i].from], LINKS[i].output);
+        missing |= loop->input_row[i] < 0 || loop->output_index[i] < 0;
     }
-    for (int i = 0; i < PAM_LOOP_TRACE - 1; ++i)
+    for (int i = 0; i < PAM_LOOP_TRACE - 1; ++i) {
         loop->trace_index[i] = output_index(CLASSES[TRACE[i].unit], TRACE[i].output);
+        missing |= loop->trace_index[i] < 0;
+    }
+    if (missing) { /* the units' tables and this file disagree: a build error, caught here */
+        fail(msg, msg_len, "a linked or traced variable is missing from its unit's table");
+        pam_loop_free(loop);
+        return NULL;
+    }
     loop->state_at[0] = STATE_UNITS;
     for (int u = 0; u < PAM_LOOP_UNITS; ++u) {
         loop->unit[u] = CLASSES[u]->create(loop->config[u], 0.0, rtol, unit_message, loop);
@@ -169,6 +189,12 @@ pam_loop *pam_loop_create(int count, const int *units, const int *rows, const do
             return NULL;
         }
         loop->state_at[u + 1] = loop->state_at[u] + CLASSES[u]->state_size(loop->config[u]);
+    }
+    loop->scratch = malloc((size_t)loop->state_at[PAM_LOOP_UNITS] * sizeof *loop->scratch);
+    if (!loop->scratch) {
+        fail(msg, msg_len, "out of memory");
+        pam_loop_free(loop);
+        return NULL;
     }
     read_all(loop);
     pass_on(loop);
@@ -200,14 +226,24 @@ int pam_loop_advance(pam_loop *loop, long steps, double *rows, long *n_done, cha
                      size_t msg_len)
 {
     if (n_done) *n_done = 0;
+    if (steps < 0) return fail(msg, msg_len, "steps = %ld is not accepted: it must be >= 0", steps);
+    if (loop->failed)
+        return fail(msg, msg_len,
+                    "a step failed before, leaving the units at different times: restore a "
+                    "state first");
     for (long s = 0; s < steps; ++s) {
         if (set_inputs(loop, msg, msg_len)) return -1;
         const double t_end = (double)loop->k * loop->step + loop->step;
         for (int u = 0; u < PAM_LOOP_UNITS; ++u) {
             loop->error[0] = '\0';
-            if (CLASSES[u]->advance(loop->unit[u], t_end))
-                return fail(msg, msg_len, "unit %d failed in the step to t = %.17g: %s", u, t_end,
-                            loop->error);
+            const int refused = CLASSES[u]->advance(loop->unit[u], t_end);
+            const double reached = CLASSES[u]->time(loop->unit[u]);
+            if (refused || !(fabs(reached - t_end) <= pam_time_tol(t_end))) {
+                loop->failed = u > 0 || reached != (double)loop->k * loop->step;
+                return fail(msg, msg_len,
+                            "unit %d failed in the step to t = %.17g (it is at %.17g): %s", u,
+                            t_end, reached, refused ? loop->error : "it did not get there");
+            }
         }
         read_all(loop);
         pass_on(loop);
@@ -233,6 +269,15 @@ void pam_loop_save(const pam_loop *loop, double *state)
         CLASSES[u]->save(loop->unit[u], state + loop->state_at[u]);
 }
 
+static int restore_units(pam_loop *loop, const double *state, char *msg, size_t msg_len)
+{
+    char why[200];
+    for (int u = 0; u < PAM_LOOP_UNITS; ++u)
+        if (CLASSES[u]->restore(loop->unit[u], state + loop->state_at[u], why, sizeof why))
+            return fail(msg, msg_len, "unit %d: %s", u, why);
+    return 0;
+}
+
 int pam_loop_restore(pam_loop *loop, const double *state, char *msg, size_t msg_len)
 {
     const double k = state[STATE_K];
@@ -241,11 +286,24 @@ int pam_loop_restore(pam_loop *loop, const double *state, char *msg, size_t msg_
     for (int i = 0; i < NPASS; ++i)
         if (!isfinite(state[STATE_PASSED + i]))
             return fail(msg, msg_len, "its passed value %d (%s) is not finite", i, LINKS[i].input);
-    char why[200];
-    for (int u = 0; u < PAM_LOOP_UNITS; ++u)
-        if (CLASSES[u]->restore(loop->unit[u], state + loop->state_at[u], why, sizeof why))
-            return fail(msg, msg_len, "unit %d: %s", u, why);
+    /* every unit where the step index says the loop is: the first entry of each unit's
+     * primary data is its time */
+    const double t = k * loop->step;
+    for (int u = 0; u < PAM_LOOP_UNITS; ++u) {
+        const double t_unit = state[loop->state_at[u]];
+        if (!(fabs(t_unit - t) <= pam_time_tol(t)))
+            return fail(msg, msg_len, "unit %d is at t = %.17g, its step index %.17g at %.17g", u,
+                        t_unit, k, t);
+    }
+    /* a unit's restore checks its own part and has no dry run: a refusal puts the units
+     * that were restored before it back where they were */
+    pam_loop_save(loop, loop->scratch);
+    if (restore_units(loop, state, msg, msg_len)) {
+        if (!loop->failed) restore_units(loop, loop->scratch, NULL, 0);
+        return -1;
+    }
     loop->k = (long long)k;
+    loop->failed = 0;
     memcpy(loop->passed, state + STATE_PASSED, sizeof loop->passed);
     read_all(loop);
     return 0;

@@ -57,7 +57,8 @@ RHO0, T0 = 1.185, 293.15
 B_VALVE = 0.3
 SWITCHING = 2e-3  # s, a fast direct-acting solenoid valve of this size
 # s simulated where shooting finds no orbit: the slowest multiplier met with the wall
-# memories, 0.98 per period at 100 Hz, has decayed to 1e-9 by then
+# memories, 0.98 per period, has decayed to 3e-4 by then at 100 Hz (1e-7 at 200 Hz),
+# and the run's last two periods must still repeat to the rule's 0.5 % to count
 FALLBACK = 4.0
 CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
 LEVELS = ("a", "b", "c", "d", "e")
@@ -113,17 +114,18 @@ def _cost(columns: Mapping[str, np.ndarray], wall: float, workers: int) -> dict:
 
 
 def run_scan(out: Path, waveform: str, name: str, values: list[float],
-             where: Executor, settings: Settings, chunk: int = 20) -> None:
+             where: Executor, settings: Settings, resume: bool, chunk: int = 20) -> None:
     """The scan of one level, measured `chunk` points at a time; each chunk is kept in a
-    pickle beside the CSV until the scan is whole, so that an interrupted scan goes on
-    from its last whole chunk (the full-option scans run for hours)."""
+    pickle beside the CSV until the scan is whole, so that with `resume` an interrupted
+    scan of the same values and settings goes on from its last whole chunk (the
+    full-option scans run for hours)."""
     path = out / f"scan_{waveform}_{name}.csv"
     partial = path.with_suffix(".partial.pkl")
     base = {"waveform": WAVEFORMS[waveform]}
     common, sides = level(name, base)
-    done: dict = pickle.loads(partial.read_bytes()) if partial.exists() else {}
-    if done.get("values") != values:
-        done = {"values": values, "points": [], "wall_s": 0.0}
+    done: dict = pickle.loads(partial.read_bytes()) if resume and partial.exists() else {}
+    if done.get("values") != values or done.get("settings") != settings:
+        done = {"values": values, "settings": settings, "points": [], "wall_s": 0.0}
     while len(done["points"]) < len(values):
         began = time.perf_counter()
         part = values[len(done["points"]):len(done["points"]) + chunk]
@@ -298,7 +300,7 @@ def main() -> None:
                 if name in args.levels and not (
                         args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
                     run_scan(out, waveform, name, values, where,
-                             Settings(regime=args.regime))
+                             Settings(regime=args.regime), args.resume)
         if not (args.resume and (out / "convergence.csv").exists()):
             convergence(out, where)
     from ablation_report import render

@@ -31,7 +31,7 @@ from pam.cli import main as pam  # noqa: E402
 from pam.executor import Executor, map_ordered  # noqa: E402
 from pam.loop import Task  # noqa: E402
 from pam.loop_metrics import FLOOR  # noqa: E402
-from pam.loop_periodic import RTOL, long_job  # noqa: E402
+from pam.loop_periodic import RTOL, TRANSIENT, long_job  # noqa: E402
 from pam.loop_scan import LINES, MODELS, scan_configs  # noqa: E402
 from pam.loop_system import STEP  # noqa: E402
 from pam.tables import write_columns  # noqa: E402
@@ -82,6 +82,9 @@ def render() -> str:
     orbit, long, simulated = _read(OUT / "loop_scan.csv"), _read(OUT / "long_runs.csv"), \
         _read(SIMULATED)
     results = json.loads((OUT / "results.json").read_text())
+    for other, name in ((long, "long_runs.csv"), (simulated, "section 5's loop_scan.csv")):
+        if not np.array_equal(other["n"], orbit["n"]):
+            raise SystemExit(f"{name} is not on the frequencies of loop_scan.csv: run again")
     header = ("| n, Hz | " + " | ".join(f"{line} {model}: V, um (against {LONG:g} s)"
                                         for line in LINES for model in MODELS)
               + " | largest multiplier | flagged as in section 5 |")
@@ -92,7 +95,7 @@ def render() -> str:
         for tag in TAGS.values():
             v, ref = orbit[f"{tag}_vibration"][i], long[f"{tag}_vibration"][i]
             ok = orbit[f"{tag}_periodic"][i] == 1 and long[f"{tag}_periodic"][i] == 1
-            mult = max(mult, orbit[f"{tag}_multiplier"][i])
+            mult = float(np.nanmax([mult, orbit[f"{tag}_multiplier"][i]]))
             if ok and ref > FLOOR:
                 worst, count = max(worst, abs(v / ref - 1)), count + 1
             notes += orbit[f"{tag}_periodic"][i] != 1
@@ -110,7 +113,8 @@ def render() -> str:
         "of the loop's PWM period map (pam.regime.loop_map: pam.fmu's, muscle.fmu's and "
         "controller.fmu's units stepped in one process by the runners' scheme, which "
         "gives fmpy's SSP support's numbers to the bit), solved for by shooting from "
-        "0.5 s simulated from rest or from the neighbouring frequency's orbit, and the "
+        f"{TRANSIENT:g} s simulated from rest or from the neighbouring frequency's orbit, "
+        "and the "
         "paper's algorithm by shooting too (docs/periodic.md). Each vibration is set "
         f"against the same loop run for {LONG:g} s from rest at the same tolerance "
         f"(rtol {RTOL:g}, the orbits'; at the FMUs' default 1e-6 the lift's integration "
@@ -120,8 +124,8 @@ def render() -> str:
         "run, long_runs.csv).", "",
         f"- {summary[0]}" if summary else "",
         f"- Wall times on {results['workers']} workers of the shared machine: the scan "
-        f"{results['scan_wall_s']:.0f} s (section 5's simulated scan through the container "
-        f"FMU: 546 s), the {LONG:g} s reference runs {results['long_wall_s']:.0f} s.",
+        f"{results['scan_wall_s']:.0f} s (section 5 states its simulated scan's through the "
+        f"container FMU), the {LONG:g} s reference runs {results['long_wall_s']:.0f} s.",
         f"- Vibrations against the {LONG:g} s runs, where both are periodic and the "
         f"vibration is above pam.loop_metrics' {1e6 * FLOOR:g} um floor: largest "
         f"difference {100 * worst:.2f} % over {count} runs. {notes} orbits are reported "

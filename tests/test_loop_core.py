@@ -66,8 +66,9 @@ def test_bad_values_are_refused_by_name(values, message):
 
 
 def test_a_bad_step_and_a_bad_state_are_refused_by_name():
-    with pytest.raises(CoreError, match="step = 0"):
-        LoopCore({}, 0.0)
+    for step, shown in ((0.0, "step = 0"), (float("inf"), "step = inf"), (1e-13, "step = 1e-13")):
+        with pytest.raises(CoreError, match=shown):
+            LoopCore({}, step)
     with _loop() as loop:
         loop.advance(10, keep=False)
         state = loop.save()
@@ -81,5 +82,29 @@ def test_a_bad_step_and_a_bad_state_are_refused_by_name():
                 loop.restore(bad)
         with pytest.raises(CoreError, match="the state has 3 values"):
             loop.restore(state[:3])
+        with pytest.raises(CoreError, match="steps = -1"):
+            loop.advance(-1)
         loop.restore(state)  # and the loop goes on
         assert loop.advance(5)["time"][-1] == pytest.approx(15 * STEP)
+
+
+def test_a_refused_state_leaves_the_loop_as_it_was():
+    with _loop() as loop:
+        loop.advance(300, keep=False)
+        saved = loop.save()
+        loop.advance(200, keep=False)
+        now = loop.save()
+        # the controller's part refused after pam's and the muscle's were accepted
+        bad = saved.copy()
+        bad[loop.offsets[2] + 1] = 0.5  # its last sample's index
+        with pytest.raises(CoreError, match="unit 2"):
+            loop.restore(bad)
+        np.testing.assert_array_equal(loop.save(), now)
+        # a step index that is not where the units are
+        bad = saved.copy()
+        bad[0] = 0
+        with pytest.raises(CoreError, match="unit 0 is at t = 0.03"):
+            loop.restore(bad)
+        np.testing.assert_array_equal(loop.save(), now)
+        ahead = loop.advance(3)
+    np.testing.assert_allclose(ahead["time"], (501 + np.arange(3)) * STEP, rtol=1e-12)

@@ -64,6 +64,8 @@ class LoopCore:
 
     def advance(self, steps: int, keep: bool = True) -> np.ndarray | None:
         """`steps` communication steps; the trace after each (DTYPE), if `keep`."""
+        if steps < 0:
+            raise CoreError(f"steps = {steps} is not accepted: it must be >= 0")
         ffi, lib = library()
         rows = np.empty((steps, len(DTYPE))) if keep else None
         done = ffi.new("long *")

@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from pam import params
+from pam.core import CoreError
 from pam.loop import Task
 from pam.loop_core import LoopCore
 from pam.loop_metrics import WINDOW, Positioning, positioning
@@ -40,9 +41,10 @@ TRANSIENT = 0.5
 RETRIES = (2.0, 8.0)
 # The units' solver tolerance for the orbits, tighter than their FMUs' default 1e-6: at
 # 1e-6 the lift's integration error (about 1e-6 of x, 70 nm) is 7 times the shooting
-# tolerance on it, so that Anderson wanders in that noise and stops up to 8 % off a
-# long run's vibration at the converged lines' 125 Hz; at 1e-8 it is 0.07 % off, and
-# found in fewer period integrations (tests/test_loop_periodic.py)
+# tolerance on it, so that Anderson wanders in that noise: on the converged lines at
+# 125 Hz, from a neighbour's orbit, it stopped 7.8 % off a long run's vibration on its
+# step alone and 0.9 % off with the residual test below; at 1e-8, 0.07 % and 0.04 %,
+# in fewer period integrations (tests/test_loop_periodic.py)
 RTOL = 1e-8
 # Anderson also waits for the residual ||Phi(u) - u||: with the loop's slowest
 # multiplier mu at 0.97 to 0.99 a small accelerated step is no sign of being close, the
@@ -68,37 +70,63 @@ class _Solved:
     red: Reduction
 
 
+def _attempt(values: dict, task: Task, rtol: float, periods: int, red: Reduction | None,
+             opts: shooting.Options, start: np.ndarray | None = None,
+             memory: shooting.Memory | None = None
+             ) -> tuple[LoopMap, shooting.Orbit] | None:
+    """The orbit from the section after `periods` periods, from `start` (the section's
+    state if None); None where an integration fails on the way (e.g. a start far off)."""
+    cmap = LoopMap(values, task.step, rtol, periods, red)
+    try:
+        z0 = cmap.start() if start is None else start
+        if z0.size != cmap.start().size:
+            cmap.close()
+            return None
+        return cmap, shooting.response(cmap, z0, opts, memory=memory)
+    except CoreError:
+        cmap.close()
+        return None
+
+
 def _solve(task: Task, opts: shooting.Options, rtol: float, previous: _Solved | None
            ) -> tuple[LoopMap, _Solved]:
     values = task.loop.unit_values()
     pam = params.full(values["pam"])
     red = previous.red if previous is not None else None
     if previous is not None and previous.orbit.converged and previous.orbit.periods == 1:
-        cmap = LoopMap(values, task.step, rtol, section_periods(pam, 0.0), red)
-        if cmap.start().size == previous.orbit.z.size:
-            orbit = shooting.response(cmap, previous.orbit.z, opts,
-                                      memory=previous.orbit.memory)
-            if orbit.converged and orbit.stable:
-                return cmap, _Solved(orbit, cmap.red)
-        cmap.close()
+        found = _attempt(values, task, rtol, section_periods(pam, 0.0), red, opts,
+                         previous.orbit.z, previous.orbit.memory)
+        if found is not None and found[1].converged and found[1].stable:
+            return found[0], _Solved(found[1], found[0].red)
+        if found is not None:
+            found[0].close()
     # the orbit reported if no stable one is found: the first that converged (an
-    # unstable one says more than a failed retry), else the last attempt's
+    # unstable one says more than a failed retry), else the first attempt's
     kept: tuple[LoopMap, shooting.Orbit] | None = None
-    for transient in (TRANSIENT, *RETRIES):
-        cmap = LoopMap(values, task.step, rtol, section_periods(pam, transient), red)
-        orbit = shooting.response(cmap, cmap.start(), opts)
-        red = cmap.red
-        if orbit.converged and orbit.stable:
-            if kept is not None:
-                kept[0].close()
-            return cmap, _Solved(orbit, red)
-        if kept is None or (orbit.converged and not kept[1].converged):
-            if kept is not None:
-                kept[0].close()
-            kept = (cmap, orbit)
-        else:
-            cmap.close()
-    assert kept is not None
+    try:
+        for transient in (TRANSIENT, *RETRIES):
+            found = _attempt(values, task, rtol, section_periods(pam, transient), red, opts)
+            if found is None:
+                continue
+            cmap, orbit = found
+            red = cmap.red
+            if orbit.converged and orbit.stable:
+                if kept is not None:
+                    kept[0].close()
+                return cmap, _Solved(orbit, red)
+            if kept is None or (orbit.converged and not kept[1].converged):
+                if kept is not None:
+                    kept[0].close()
+                kept = (cmap, orbit)
+            else:
+                cmap.close()
+    except BaseException:
+        if kept is not None:
+            kept[0].close()
+        raise
+    if kept is None:
+        raise CoreError(f"n = {task.loop.n:g} Hz: every period integration from "
+                        f"{', '.join(f'{t:g}' for t in (TRANSIENT, *RETRIES))} s failed")
     return kept[0], _Solved(kept[1], red)
 
 
@@ -126,10 +154,8 @@ def solve_chain(chain: LoopChain) -> list[Positioning]:
     with blas.one_thread():
         for task in chain.tasks:
             cmap, solved = _solve(task, chain.options, chain.rtol, previous)
-            try:
+            with cmap:
                 out.append(_measure(cmap, solved, task.loop.values["x_target"]))
-            finally:
-                cmap.close()
             previous = solved
     return out
 

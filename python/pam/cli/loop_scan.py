@@ -123,8 +123,8 @@ def run(args: argparse.Namespace) -> None:
               f" um p-p; {unsettled} runs not periodic at the end")
     if args.regime == "periodic":
         runs = [p for points in result.points.values() for p in points]
-        print(f"loop orbits: residual at most {max(p.residual for p in runs):.1e}, largest "
-              f"|Floquet multiplier| {max(p.multiplier for p in runs):.4f}; "
+        print(f"loop orbits: residual at most {np.nanmax([p.residual for p in runs]):.1e}, "
+              f"largest |Floquet multiplier| {np.nanmax([p.multiplier for p in runs]):.4f}; "
               + common.regime_line([(f"n = {n:.4g} Hz", c.a) for line in LINES
                                     for n, c in zip(result.values, result.comparisons[line],
                                                     strict=True)]

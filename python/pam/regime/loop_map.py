@@ -25,8 +25,8 @@ from pam.regime.core_map import Reduction, reduction, start_time
 # Scales of the loop's own coordinates: a duty is 0..1; 1e5 Pa for the pressure passed
 # to the muscle; the lift and the controller's error to 0.1 mm and the velocity to
 # 1 mm/s, so that the shooting tolerance (1e-4 scaled) is 10 nm of position, 1e-2 of the
-# 1 um below which pam.loop_metrics calls a vibration flat (with 1 mm and 1 cm/s a
-# 40 Hz orbit's vibration was 0.55 % off a long run's: tests/test_loop_periodic.py)
+# 1 um below which pam.loop_metrics calls a vibration flat (with 1 mm and 1 cm/s, a
+# tolerance of 0.1 um, a lumped bladder's 81 um vibration at 40 Hz was 0.6 % off)
 _PASSED = (1.0, 1e5, 1e-4)  # into pam.duty, muscle.p, controller.x
 _PAM = {0: None, 1: None, 2: 1.0, 3: 1.0}  # t, period: the section's; latched duty, opening
 _UNIT = (0.0, 1.0)  # the range of the duties and the opening
@@ -59,14 +59,19 @@ class LoopMap:
         self.n = pam["n"]
         self.m = steps_per_period(self.n, step)
         self.loop = LoopCore(unit_values, step, rtol)
-        first = self.loop.read()
-        self.transient = np.concatenate([first, self.loop.advance(periods * self.m)])
-        self.t = float(self.transient["time"][-1])
-        self.template = self.loop.save()
-        self.red = red or reduction(pam, self.t)
+        try:
+            first = self.loop.read()
+            self.transient = np.concatenate([first, self.loop.advance(periods * self.m)])
+            self.t = float(self.transient["time"][-1])
+            self.template = self.loop.save()
+            self.red = red or reduction(pam, self.t)
+        except Exception:
+            self.loop.close()
+            raise
         at_pam, at_muscle, at_controller = self.loop.offsets
         y = slice(at_pam + 4, at_muscle)
         if y.stop - y.start != self.red.y0.size:
+            self.loop.close()
             raise ValueError(f"pam's state has {y.stop - y.start} values in the loop and "
                              f"{self.red.y0.size} in its own map")
         self._y = y
@@ -92,6 +97,12 @@ class LoopMap:
 
     def close(self) -> None:
         self.loop.close()
+
+    def __enter__(self) -> LoopMap:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
 
     def reduce(self, state: np.ndarray) -> np.ndarray:
         return np.concatenate([self.red.reduce(state[self._y]), state[self._own]])
