@@ -75,6 +75,10 @@ class LoopCore:
             raise CoreError(ffi.string(msg).decode())
         return None if rows is None else rows.view(DTYPE).reshape(steps)
 
+    def trajectory(self, steps: int) -> np.ndarray:
+        """The trace of the current point, then of `steps` steps from it."""
+        return np.concatenate([self.read(), self.advance(steps)])
+
     def read(self) -> np.ndarray:
         """The trace row of the current point."""
         ffi, lib = library()

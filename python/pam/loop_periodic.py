@@ -28,7 +28,7 @@ from pam.core import CoreError
 from pam.loop import Task
 from pam.loop_core import LoopCore
 from pam.loop_metrics import WINDOW, Positioning, positioning
-from pam.regime import blas, shooting
+from pam.regime import blas, chains, shooting
 from pam.regime.core_map import Reduction
 from pam.regime.loop_map import LoopMap, section_periods
 from pam.regime.periodic import note_of
@@ -171,8 +171,7 @@ def long_run(task: Task, rtol: float = RTOL) -> Positioning:
     tolerance: tests/test_loop_core.py) at the orbits' tolerance."""
     loop = task.loop
     with LoopCore(loop.unit_values(), task.step, rtol) as core:
-        first = core.read()
-        trace = np.concatenate([first, core.advance(round(task.stop_time / task.step))])
+        trace = core.trajectory(round(task.stop_time / task.step))
     return positioning(trace, loop.n, loop.values["x_target"])
 
 
@@ -182,15 +181,7 @@ def long_job(task: Task) -> Positioning:
 
 
 def chains_of(tasks: Sequence[Task], size: int) -> list[list[int]]:
-    """Indices of `tasks` in chains: equal but for n, in increasing n, cut into pieces of
-    at most `size`."""
-    groups: dict[str, list[int]] = {}
-    for i, task in enumerate(tasks):
-        rest = {k: v for k, v in task.overrides.items() if k != "n"}
-        key = repr((sorted(rest.items()), task.step, task.runner))
-        groups.setdefault(key, []).append(i)
-    out = []
-    for members in groups.values():
-        members.sort(key=lambda i: tasks[i].loop.n)
-        out += [members[k:k + size] for k in range(0, len(members), size)]
-    return out
+    """Indices of `tasks` in chains (pam.regime.chains): equal but for n, in increasing
+    n, cut into pieces of at most `size`. The runner does not enter: an orbit's units
+    always run in process."""
+    return chains([{**t.overrides, "n": t.loop.n, "step": t.step} for t in tasks], "n", size)

@@ -361,8 +361,7 @@ def run_core(ssp: Path, stop_time: float, step: float) -> Trace:
     values = {unit: {name: float(text) for name, text in named.items()}
               for unit, named in _unit_parameters(ssp).items()}
     with LoopCore(values, step) as loop:
-        first = loop.read()
-        rows = np.concatenate([first, loop.advance(count)])
+        rows = loop.trajectory(count)
     return _trace(np.arange(count + 1) * step, {name: rows[name] for name in TRACE})
 
 

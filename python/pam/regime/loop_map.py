@@ -60,8 +60,7 @@ class LoopMap:
         self.m = steps_per_period(self.n, step)
         self.loop = LoopCore(unit_values, step, rtol)
         try:
-            first = self.loop.read()
-            self.transient = np.concatenate([first, self.loop.advance(periods * self.m)])
+            self.transient = self.loop.trajectory(periods * self.m)
             self.t = float(self.transient["time"][-1])
             self.template = self.loop.save()
             self.red = red or reduction(pam, self.t)
