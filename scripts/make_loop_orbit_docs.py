@@ -71,7 +71,8 @@ def measure(where: Executor) -> None:
     write_columns(OUT / "long_runs.csv", columns, fmt="%.17g")
     (OUT / "results.json").write_text(json.dumps(
         {"scan_wall_s": wall, "long_wall_s": long_wall, "workers": where.workers,
-         "printed": printed.getvalue().splitlines()}, indent=1))
+         "printed": printed.getvalue().replace(str(REPO) + "/", "").splitlines()},
+        indent=1))
 
 
 def _pct(a: float, b: float) -> str:
