@@ -6,6 +6,7 @@ new physics changes) drawn from what make_ablation.py measured in docs/figures/a
 
 from __future__ import annotations
 
+import csv
 import json
 import sys
 from pathlib import Path
@@ -130,6 +131,27 @@ def orifice_figure(c: dict[str, np.ndarray], path: Path) -> None:
     fig.savefig(path, dpi=120, format="png")
 
 
+def how_reached(out: Path) -> dict[str, dict[str, int]]:
+    """{"scan square c": {"simulate": sides, "periodic": sides, "simulated to 4 s": sides}}
+    per scan, and per cases file over levels (c) to (e) ("cases square"): how each side
+    of each run was brought to its regime (the per-side `regime1`, `regime2` columns,
+    which with shooting name the sides simulated instead, or else the scan's
+    `regime`)."""
+    found: dict[str, dict[str, int]] = {}
+    for path in sorted(out.glob("scan_*_*.csv")) + sorted(out.glob("cases_*.csv")):
+        with path.open(newline="") as f:
+            rows = list(csv.DictReader(f))
+        if path.stem.startswith("cases"):  # only the levels with the wall memories
+            rows = [r for r in rows if LEVELS[int(float(r["level"]))] in "cde"]
+        counts: dict[str, int] = {}
+        for row in rows:
+            sides = [row.get("regime1"), row.get("regime2")]
+            for side in sides if all(sides) else [row.get("regime", "simulate")] * 2:
+                counts[side] = counts.get(side, 0) + 1
+        found[" ".join(path.stem.split("_"))] = counts
+    return found
+
+
 def render(out: Path) -> None:
     found = scans(out)
     runs = json.loads((out / "runs.json").read_text()) if (out / "runs.json").exists() else {}
@@ -143,9 +165,12 @@ def render(out: Path) -> None:
     rel = out.relative_to(REPO / "docs") if out.is_relative_to(REPO / "docs") else out
     doc_blocks.write(DOC, "orifice-laws", "scripts/make_ablation.py",
                      orifice_section(orifice, rel))
-    # whether a scan with the wall memories was brought to its regime by the simulated
-    # rule, which stops before their slow modes have settled
-    early = any(",simulate," in path.read_text() for path in out.glob("scan_*_[cde].csv"))
+    reached = how_reached(out)
+    # the scans with the wall memories brought to their regime by the simulated rule,
+    # which stops before their slow modes have settled
+    early = [key for key, counts in reached.items()
+             if (key.startswith("cases") or key.split()[-1] in "cde")
+             and counts.get("simulate")]
     doc_blocks.write(DOC, "ablation", "scripts/make_ablation.py",
-                     ablation_section(found, cases, runs, rel, early))
+                     ablation_section(found, cases, runs, rel, early, reached))
     print(f"wrote {DOC.relative_to(REPO)} (sections 11, 12) and {out}")

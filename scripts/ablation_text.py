@@ -134,7 +134,8 @@ def _bands(c: dict[str, np.ndarray]) -> list[tuple[float, float]]:
 
 
 def ablation_section(found: dict, cases: dict, runs: dict, rel: Path,
-                     early: bool = False) -> str:
+                     early: list[str] | None = None,
+                     reached: dict[str, dict[str, int]] | None = None) -> str:
     from ablation_words import words
 
     tables = {f"cases {w}": cases_table(rows, w) for w, rows in cases.items()}
@@ -142,4 +143,5 @@ def ablation_section(found: dict, cases: dict, runs: dict, rel: Path,
     return "\n".join(words(found, cases, runs, tables, rel, {
         "b": B_VALVE, "switching": SWITCHING, "segments": SEGMENTS,
         "max_divergence": MAX_DIVERGENCE, "rule": RepeatRule().describe(),
-        "c_fig6": iso_conductance(0.016, 18.0, 287.0), "early": early})) + "\n"
+        "c_fig6": iso_conductance(0.016, 18.0, 287.0), "early": early or [],
+        "reached": reached or {}})) + "\n"

@@ -7,7 +7,7 @@ import datetime
 from pathlib import Path
 
 import numpy as np
-from make_ablation import CASES, LABELS, LEVELS, OUT, WAVEFORMS
+from make_ablation import CASES, FALLBACK, LABELS, LEVELS, OUT, RESIDUAL_GATE, WAVEFORMS, levels_for
 from scipy import signal
 
 from pam.analysis import bands
@@ -90,22 +90,60 @@ def _cases_words(rows: dict[str, np.ndarray], waveform: str) -> list[str]:
 
 # What the simulated rule does to the levels with wall memory, measured against runs
 # simulated to 4 s and against the periodic regime (docs/periodic.md)
-EARLY = [
-    "**Caveat: the scans and cases of levels (c) to (e) below were reached by the "
-    "simulated rule, which stops too early there.** The wall memories add slow modes "
-    "(Floquet multipliers up to 0.98 per PWM period), so that a period repeats the one "
-    "before within the rule's 0.5 % while the amplitude is still moving. Measured at the "
-    "Fig. 4b geometry, square valve, against the same runs simulated to 4 s: at 40 Hz, "
-    "level (c), the rule's Model 1 amplitude is 2.6 % and its Model 2 amplitude 5.3 % "
-    "above the 4 s run's, at level (e) Model 1 2.1 %; at 100 Hz, level (e), Model 1 "
-    "21 % above (152.9 against 126.8 kPa). The periodic regime (shooting) is within "
-    "0.2 % of the 4 s runs at those points where it finds the orbit. The scans are "
-    "being regenerated with `scripts/make_ablation.py --regime periodic` (shooting, and "
-    "a 4 s run wherever shooting finds no orbit); until then the amplitudes of levels "
-    "(c) to (e) carry errors of a few per cent, up to 21 %, and the bands near their "
-    "edges with them.",
-    "",
-]
+def _early(scans: list[str]) -> list[str]:
+    if not scans:
+        return []
+    return [
+        f"**Caveat: {_names(scans)} below were reached by the simulated rule, which stops "
+        "too early with the wall memories.** They add slow modes (Floquet multipliers up "
+        "to 0.98 per PWM period), so that a period repeats the one before within the "
+        "rule's 0.5 % while the amplitude is still moving. Measured at the Fig. 4b "
+        "geometry, square valve, against the same runs simulated to 4 s: at 40 Hz, level "
+        "(c), the rule's Model 1 amplitude is 2.6 % and its Model 2 amplitude 5.3 % above "
+        "the 4 s run's, at level (e) Model 1 2.1 %; at 100 Hz, level (e), Model 1 21 % "
+        "above (152.9 against 126.8 kPa). The periodic regime (shooting) is within 0.2 % "
+        "of the 4 s runs at those points where it finds the orbit. Until these are "
+        "regenerated with `scripts/make_ablation.py --regime periodic`, their amplitudes "
+        "carry errors of a few per cent, up to 21 %, and the bands near their edges with "
+        "them.",
+        "",
+    ]
+
+
+def _name(key: str) -> str:
+    """"scan square c" as "the square scan at level (c)", "cases sine" likewise."""
+    kind, waveform, *level = key.split()
+    if kind == "cases":
+        return f"the {waveform} cases' levels (c) to ({levels_for(waveform)[-1]})"
+    return f"the {waveform} scan at level ({level[0]})"
+
+
+def _names(keys: list[str]) -> str:
+    out = [_name(key) for key in keys]
+    return ", ".join(out[:-1]) + (" and " if len(out) > 1 else "") + out[-1]
+
+
+def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float) -> list[str]:
+    """How the scans and cases run by shooting were brought to their regime, from the
+    CSVs (the others are the simulated rule's, as the introduction says)."""
+    lines = []
+    for key, counts in reached.items():
+        total, shot = sum(counts.values()), counts.get("periodic", 0)
+        if shot:
+            lines.append(f"{_name(key)}: {shot} of {total} sides by shooting, "
+                         f"{total - shot} simulated to {fallback:g} s")
+    if not lines:
+        return []
+    rest = [_name(key) for key, counts in reached.items() if not counts.get("periodic")]
+    return ["", "**How the runs reached their regime.** With `--regime periodic`: shooting "
+            "(docs/periodic.md) along chains of n; a side is simulated to "
+            f"{fallback:g} s instead where shooting finds no orbit or its orbit's sampled "
+            f"period ends more than {gate:g} (1e5 Pa, 1 m/s) from where it began, a gate "
+            "set from measurements at level (c), 82-102 Hz: sides within it agreed with 4 s "
+            "runs to 0.12 % in amplitude, sides above it, 0.18 to 28, were 0.5 to 14 % off "
+            "or reported a subharmonic the runs do not show. "
+            + "; ".join(lines) + "."
+            + (f" By the simulated rule: {_names(rest)}." if rest else "")]
 
 
 def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], rel: Path,
@@ -120,7 +158,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         "points), with pam.scan's engine (`scan_pairs`, `compare_many`, `ScanResult`) on "
         "2 worker processes:",
         "",
-        *(EARLY if k.get("early") else []),
+        *_early(k["early"]),
         "- (a) the paper's models: `N_L` = `N_0` = 1, `friction` = 1, `capacitance` = 1, "
         "`orifice_S` = `orifice_1` = 1, `t_open` = `t_close` = 0;",
         f"- (b) converged lines with the paper's laws: Model 1 `N_L` = `N_0` = "
@@ -136,6 +174,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         f"{_finished(runs)}, core as built in python/pam/_native/; the results are the CSVs "
         f"of `docs/{rel}/` (one per scan and level, `cases_*.csv`, `runs.json` with the "
         "wall times).",
+        *_reached(k["reached"], RESIDUAL_GATE, FALLBACK),
         "",
         f"**Choices.** b = {k['b']:g}: the critical ratio of SMC's worked example of ISO 6358 "
         "flow characteristics for its solenoid valves (its catalogues' front matter, "

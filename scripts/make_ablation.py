@@ -60,6 +60,12 @@ SWITCHING = 2e-3  # s, a fast direct-acting solenoid valve of this size
 # memories, 0.98 per period, has decayed to 3e-4 by then at 100 Hz (1e-7 at 200 Hz),
 # and the run's last two periods must still repeat to the rule's 0.5 % to count
 FALLBACK = 4.0
+# an orbit whose sampled period ends this far from where it began (1e5 Pa, 1 m/s, max
+# norm) is not taken: measured at level (c), 82-102 Hz, sides at or below 0.03 agreed with
+# 4 s runs within 0.12 % in amplitude, while Anderson's step criterion had stopped on
+# others at 0.18-28 that were 0.5-14 % off (a cold start far from the wall's thermal
+# state, slow multipliers 0.97-0.99) or reported a subharmonic that the runs do not show
+RESIDUAL_GATE = 0.03
 CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
 LEVELS = ("a", "b", "c", "d", "e")
 LABELS = {"a": "(a) the paper's one-cell models",
@@ -114,7 +120,7 @@ def _cost(columns: Mapping[str, np.ndarray], wall: float, workers: int) -> dict:
 
 
 def run_scan(out: Path, waveform: str, name: str, values: list[float],
-             where: Executor, settings: Settings, resume: bool, chunk: int = 20) -> None:
+             where: Executor, settings: Settings, resume: bool, chunk: int = 50) -> None:
     """The scan of one level, measured `chunk` points at a time; each chunk is kept in a
     pickle beside the CSV until the scan is whole, so that with `resume` an interrupted
     scan of the same values and settings goes on from its last whole chunk (the
@@ -149,10 +155,11 @@ def run_scan(out: Path, waveform: str, name: str, values: list[float],
 
 def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
                          where: Executor) -> list[Comparison]:
-    """The periodic regime's points where shooting found no orbit, simulated to FALLBACK
-    seconds instead (their regime column says so): with the wall memories the slowest
-    multipliers reach 0.98 per period, and the map is too far from linear for Anderson
-    at some frequencies; a long run settles where shooting does not."""
+    """The periodic regime's points where shooting found no orbit, or one whose
+    residual is above RESIDUAL_GATE, simulated to FALLBACK seconds instead (their regime
+    column says so): with the wall memories the slowest multipliers reach 0.98 per
+    period, and the map is too far from linear for Anderson at some frequencies; a long
+    run settles where shooting does not."""
     failed = [i for i, c in enumerate(found) if _no_orbit(c.a) or _no_orbit(c.b)]
     if not failed:
         return found
@@ -166,7 +173,8 @@ def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Setting
 
 
 def _no_orbit(side: Periodic) -> bool:
-    return side.regime == "periodic" and side.note.startswith("no orbit")
+    return side.regime == "periodic" and (side.note.startswith("no orbit")
+                                          or side.residual > RESIDUAL_GATE)
 
 
 def run_cases(out: Path, waveform: str, where: Executor, settings: Settings) -> None:

@@ -112,7 +112,8 @@ def render(results: Mapping) -> str:
         "A single point is warm-started by 3 periods simulated from rest; in a scan each "
         "point starts from its neighbour's orbit, extrapolated linearly from the last two "
         "(chains of 25 consecutive values, fixed, so that every executor gives the same "
-        "numbers).",
+        "numbers); after a point without an orbit, the next starts from the last orbit "
+        "found, not cold.",
         "- **Coordinates.** The state's linear invariants (the line masses of Model 1, "
         "Model 2's bladder mass against its pressure, the segmented layouts' delivered "
         "mass m_in) are found as the left null space of the core's Jacobian; the "

@@ -122,3 +122,34 @@ def test_the_fmu_engine_is_refused_for_shooting(tmp_path, capsys):
     assert main(["compare", "--regime", "periodic", "--engine", "fmu",
                  "--out", str(tmp_path / "out")]) == 2
     assert "--regime periodic needs --engine cffi" in capsys.readouterr().err
+
+
+def test_a_point_without_an_orbit_hands_on_the_last_orbit_found(monkeypatch):
+    """Along a chain, the point after a failure starts from the orbit before it, not
+    cold: with the wall's heat memory one failed cold start would otherwise make every
+    later point cold, and fail alike (measured at 85-100 Hz, level (c))."""
+    from types import SimpleNamespace
+
+    from pam.regime import periodic
+
+    keep = np.arange(3)
+
+    def solved(converged: bool) -> SimpleNamespace:
+        orbit = SimpleNamespace(converged=converged, periods=1, z=np.zeros(3), memory=None)
+        result = SimpleNamespace(periodic=converged)
+        return SimpleNamespace(orbit=orbit, result=result,
+                               map=SimpleNamespace(red=SimpleNamespace(keep=keep),
+                                                   switching=False, close=lambda: None))
+
+    outcomes = iter([True, False, True, True])
+    handed: list[object] = []
+    made: list[object] = []
+
+    def fake_solve(values, settings, previous=None, red=None, guess=None):
+        handed.append(previous)
+        made.append(solved(next(outcomes)))
+        return made[-1]
+
+    monkeypatch.setattr(periodic, "solve", fake_solve)
+    periodic.solve_chain([{"n": n} for n in (10.0, 11.0, 12.0, 13.0)], Settings())
+    assert handed == [None, made[0], made[0], made[2]]

@@ -128,7 +128,12 @@ def solve_chain(chain: Sequence[Mapping[str, float]], settings: Settings,
         results.append(solved.result)
         usable = solved.result.periodic and where is not None
         track = (track + [(where, solved.orbit.z)])[-2:] if usable else []
-        previous = solved
+        # a point without an orbit hands on the last one found, not a cold start: with
+        # the wall's heat memory a cold start at 85-100 Hz fails where the orbit from a
+        # few points back still converges, and one failure would otherwise cold-start
+        # every point after it
+        if previous is None or _compatible(solved, solved.map.red, solved.map.switching):
+            previous = solved
         if timings is not None:
             timings.append(time.perf_counter() - began)
     return results
