@@ -7,7 +7,17 @@ import datetime
 from pathlib import Path
 
 import numpy as np
-from make_ablation import CASES, FALLBACK, LABELS, LEVELS, OUT, RESIDUAL_GATE, WAVEFORMS, levels_for
+from make_ablation import (
+    CASES,
+    COLD_START,
+    FALLBACK,
+    LABELS,
+    LEVELS,
+    OUT,
+    RESIDUAL_GATE,
+    WAVEFORMS,
+    levels_for,
+)
 from scipy import signal
 
 from pam.analysis import bands
@@ -136,8 +146,11 @@ def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float) -
         return []
     rest = [_name(key) for key, counts in reached.items() if not counts.get("periodic")]
     return ["", "**How the runs reached their regime.** With `--regime periodic`: shooting "
-            "(docs/periodic.md) along chains of n; a side is simulated to "
-            f"{fallback:g} s instead where shooting finds no orbit or its orbit's sampled "
+            "(docs/periodic.md) along chains of n, each chain started cold from "
+            f"{COLD_START:g} s simulated (the wall's heat memory relaxes in 0.2 to 1 s), "
+            "without the subharmonic search; a side is simulated to "
+            f"{fallback:g} s instead where shooting finds no stable orbit of the PWM period "
+            "or its orbit's sampled "
             f"period ends more than {gate:g} (1e5 Pa, 1 m/s) from where it began, a gate "
             "set from measurements at level (c), 82-102 Hz: sides within it agreed with 4 s "
             "runs to 0.12 % in amplitude, sides above it, 0.18 to 28, were 0.5 to 14 % off "

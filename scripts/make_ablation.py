@@ -37,10 +37,10 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
 
 from pam import core, params  # noqa: E402
-from pam.analysis import Comparison, Periodic  # noqa: E402
+from pam.analysis import Comparison, Periodic, RepeatRule  # noqa: E402
 from pam.cases import PAPER_CASES  # noqa: E402
 from pam.executor import Executor  # noqa: E402
-from pam.regime import Settings  # noqa: E402
+from pam.regime import Settings, shooting  # noqa: E402
 from pam.regime.long_run import long_comparisons  # noqa: E402
 from pam.scan import ScanResult, Sides, compare_many, model_pair, scan_pairs  # noqa: E402
 from pam.tables import write_columns  # noqa: E402
@@ -66,6 +66,7 @@ FALLBACK = 4.0
 # others at 0.18-28 that were 0.5-14 % off (a cold start far from the wall's thermal
 # state, slow multipliers 0.97-0.99) or reported a subharmonic that the runs do not show
 RESIDUAL_GATE = 0.03
+COLD_START = 1.0  # s simulated before shooting starts cold (settings_for)
 CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
 LEVELS = ("a", "b", "c", "d", "e")
 LABELS = {"a": "(a) the paper's one-cell models",
@@ -155,7 +156,7 @@ def run_scan(out: Path, waveform: str, name: str, values: list[float],
 
 def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
                          where: Executor) -> list[Comparison]:
-    """The periodic regime's points where shooting found no orbit, or one whose
+    """The periodic regime's points where shooting found no stable orbit, or one whose
     residual is above RESIDUAL_GATE, simulated to FALLBACK seconds instead (their regime
     column says so): with the wall memories the slowest multipliers reach 0.98 per
     period, and the map is too far from linear for Anderson at some frequencies; a long
@@ -172,8 +173,24 @@ def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Setting
     return out
 
 
+def settings_for(regime: str) -> Settings:
+    """The runs' settings. Shooting here starts cold from a second simulated (the map's
+    section begins there) instead of from 3 periods, and does not search for
+    subharmonics: measured at level (c), 96-102 Hz, Model 1, a chain started so
+    converged at all 7 points in 79 s, within 0.2 % of 4 s runs, where from 3 periods
+    every point failed, and each failure's subharmonic and cold retries cost minutes
+    before the 4 s run that decides anyway (the wall's heat memory relaxes in 0.2 to
+    1 s, the cold start's 3 periods leave it far from its orbit)."""
+    if regime != "periodic":
+        return Settings(regime=regime)
+    return Settings(regime=regime, rule=RepeatRule(min_time=COLD_START),
+                    shooting=shooting.Options(subharmonics=1))
+
+
 def _no_orbit(side: Periodic) -> bool:
-    return side.regime == "periodic" and (side.note.startswith("no orbit")
+    """A side that shooting did not settle as a stable orbit of the PWM period within
+    RESIDUAL_GATE: the long run decides it."""
+    return side.regime == "periodic" and (not side.periodic
                                           or side.residual > RESIDUAL_GATE)
 
 
@@ -303,12 +320,12 @@ def main() -> None:
         values = [float(v) for v in np.linspace(5.0, 200.0, args.points)]
         for waveform in args.waveform:
             if not (args.resume and (out / f"cases_{waveform}.csv").exists()):
-                run_cases(out, waveform, where, Settings(regime=args.regime))
+                run_cases(out, waveform, where, settings_for(args.regime))
             for name in levels_for(waveform):
                 if name in args.levels and not (
                         args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
                     run_scan(out, waveform, name, values, where,
-                             Settings(regime=args.regime), args.resume)
+                             settings_for(args.regime), args.resume)
         if not (args.resume and (out / "convergence.csv").exists()):
             convergence(out, where)
     from ablation_report import render
