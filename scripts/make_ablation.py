@@ -272,7 +272,7 @@ def reynolds(out: Path, seconds: float = 1.0) -> None:
     write_columns(out / "reynolds.csv", rows, fmt="%.10g")
 
 
-def convergence(out: Path, where: Executor) -> None:
+def convergence(out: Path, where: Executor, settings: Settings) -> None:
     """The fullest level of each waveform at the Fig. 4b case with N = 32 and 64: how far
     the segment count of every other run is from converged, with the new physics."""
     keys, pairs = [], []
@@ -285,7 +285,8 @@ def convergence(out: Path, where: Executor) -> None:
             pairs.append(model_pair({**base, **common}, ({**a, "N_L": n, "N_0": n},
                                                          {**b, "N_L": n})))
     began = time.perf_counter()
-    points = compare_many(pairs, Settings(), where, "convergence")
+    points = _long_where_no_orbit(pairs, compare_many(pairs, settings, where, "convergence"),
+                                  settings, where)
     write_columns(out / "convergence.csv", {
         "waveform": [WAVEFORMS[w] for w, _, _ in keys],
         "level": [LEVELS.index(name) for _, name, _ in keys], "N": [n for _, _, n in keys],
@@ -327,7 +328,7 @@ def main() -> None:
                     run_scan(out, waveform, name, values, where,
                              settings_for(args.regime), args.resume)
         if not (args.resume and (out / "convergence.csv").exists()):
-            convergence(out, where)
+            convergence(out, where, settings_for(args.regime))
     from ablation_report import render
 
     render(out)
