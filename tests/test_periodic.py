@@ -56,6 +56,21 @@ def test_the_counter_of_segmented_lines_is_restored_from_the_masses():
     assert restored[0] == pytest.approx(delivered, rel=1e-8)
 
 
+def test_a_choked_supply_is_no_invariant():
+    """With the ISO 6358 orifices choked at the probe (5 bar against p_init), m_in's rate
+    depends on no state, so its Jacobian row is zero as an invariant's is; the state
+    is large enough (> 100 components) that one probe is all the search takes. Only the
+    delivered-mass invariant may be found, and m_in must come back from the masses (the
+    old search took m_in as constant as well and restored a pressure of -7.7 MPa)."""
+    values = params.full({"N_L": 32, "N_0": 32, "waveform": 1, "orifice_S": 2,
+                          "orifice_1": 2, "b_S": 0.3, "b_1": 0.3})
+    red = reduction(values, start_time(values))
+    assert values["N_L"] * 2 > 50 and red.drop.size == 1
+    y, pipeline, bladder = _state_at(values, 0.2)
+    restored = red.restore(red.reduce(y))
+    np.testing.assert_allclose(restored, y, rtol=1e-8, atol=1e-12)
+
+
 def _agree(overrides, settings=PERIODIC, rel=0.005):
     shot = find(overrides, settings)
     long = last_period(overrides, settings)

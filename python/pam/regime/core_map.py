@@ -85,15 +85,17 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
     y0 = core.linearise(values, t)[0]
     size = np.where(y0 >= 1.0, y0, np.where(y0 > 0.0, y0, 1.0))
     rng = np.random.default_rng(0)  # fixed probes: the same reduction every time
-    blocks, unused = [], np.ones(y0.size, bool)
+    blocks, rates, unused = [], [], np.ones(y0.size, bool)
     for k in range(_PROBES if y0.size <= 100 else 1):
         spread = rng.uniform(-0.2, 0.2, y0.size)
         y = np.where(y0 > 0.0, y0 * (1.0 + spread), 10.0 * spread)
-        _, _, jac = core.linearise(values, t + k * 0.3 / values["n"], y)
+        _, ydot, jac = core.linearise(values, t + k * 0.3 / values["n"], y)
         blocks.append(jac * size[None, :] / size[:, None])
+        rates.append(ydot / size)
         unused &= ~np.any(jac != 0.0, axis=0)  # a counter: nothing depends on it
     u, s, _ = np.linalg.svd(np.hstack(blocks))
-    c = u[:, s <= 1e-10 * s[0]].T / size[None, :]  # back to physical units
+    found = _invariant(u[:, s <= 1e-10 * s[0]], np.column_stack(rates))
+    c = found.T / size[None, :]  # back to physical units
     # eliminate counters first, then masses (the smallest nonzero initial values), then
     # whatever carries the invariant: Gauss-Jordan on c with those preferences
     weight = np.where(unused, 1e6, np.where((y0 > 0.0) & (y0 < 1.0), 1e3, 1.0)) * size
@@ -107,6 +109,20 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
         others = np.arange(c.shape[0]) != row
         work[others] -= np.outer(work[others, j] / work[row, j], work[row])
     return Reduction(y0, c, drop)
+
+
+def _invariant(candidates: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """The part of span(candidates) (scaled left null vectors of the Jacobian, columns)
+    along which the rates vanish too. c.J = 0 alone also holds for a component whose
+    rate depends on no state, which is no invariant: m_in while the supply orifice
+    chokes (its flow then depends on p_supply only). Unchanged where every candidate
+    annihilates the rates already, as the true invariants do to round-off."""
+    along = candidates.T @ rates
+    if candidates.shape[1] == 0 or np.abs(along).max() <= 1e-9 * np.abs(rates).max():
+        return candidates
+    _, s, vt = np.linalg.svd(along.T)
+    s = np.concatenate([s, np.zeros(vt.shape[0] - s.size)])
+    return candidates @ vt[s <= 1e-9 * np.abs(rates).max()].T
 
 
 class CoreMap:
