@@ -165,12 +165,6 @@ def render(out: Path) -> None:
     rel = out.relative_to(REPO / "docs") if out.is_relative_to(REPO / "docs") else out
     doc_blocks.write(DOC, "orifice-laws", "scripts/make_ablation.py",
                      orifice_section(orifice, rel))
-    reached = how_reached(out)
-    # the scans with the wall memories brought to their regime by the simulated rule,
-    # which stops before their slow modes have settled
-    early = [key for key, counts in reached.items()
-             if (key.startswith("cases") or key.split()[-1] in "cde")
-             and counts.get("simulate")]
     doc_blocks.write(DOC, "ablation", "scripts/make_ablation.py",
-                     ablation_section(found, cases, runs, rel, early, reached))
+                     ablation_section(found, cases, runs, rel, how_reached(out)))
     print(f"wrote {DOC.relative_to(REPO)} (sections 11, 12) and {out}")

@@ -134,7 +134,6 @@ def _bands(c: dict[str, np.ndarray]) -> list[tuple[float, float]]:
 
 
 def ablation_section(found: dict, cases: dict, runs: dict, rel: Path,
-                     early: list[str] | None = None,
                      reached: dict[str, dict[str, int]] | None = None) -> str:
     from ablation_words import words
 
@@ -143,5 +142,5 @@ def ablation_section(found: dict, cases: dict, runs: dict, rel: Path,
     return "\n".join(words(found, cases, runs, tables, rel, {
         "b": B_VALVE, "switching": SWITCHING, "segments": SEGMENTS,
         "max_divergence": MAX_DIVERGENCE, "rule": RepeatRule().describe(),
-        "c_fig6": iso_conductance(0.016, 18.0, 287.0), "early": early or [],
+        "c_fig6": iso_conductance(0.016, 18.0, 287.0),
         "reached": reached or {}})) + "\n"

@@ -100,7 +100,12 @@ def _cases_words(rows: dict[str, np.ndarray], waveform: str) -> list[str]:
 
 # What the simulated rule does to the levels with wall memory, measured against runs
 # simulated to 4 s and against the periodic regime (docs/periodic.md)
-def _early(scans: list[str]) -> list[str]:
+def _early(reached: dict[str, dict[str, int]]) -> list[str]:
+    # the scans with the wall memories, and the cases' levels with them, that the
+    # simulated rule brought to their regime: it stops before their slow modes settle
+    scans = [key for key, counts in reached.items()
+             if (key.startswith("cases") or key.split()[-1] in "cde")
+             and counts.get("simulate")]
     if not scans:
         return []
     return [
@@ -171,7 +176,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         "points), with pam.scan's engine (`scan_pairs`, `compare_many`, `ScanResult`) on "
         "2 worker processes:",
         "",
-        *_early(k["early"]),
+        *_early(k["reached"]),
         "- (a) the paper's models: `N_L` = `N_0` = 1, `friction` = 1, `capacitance` = 1, "
         "`orifice_S` = `orifice_1` = 1, `t_open` = `t_close` = 0;",
         f"- (b) converged lines with the paper's laws: Model 1 `N_L` = `N_0` = "

@@ -132,7 +132,7 @@ def solve_chain(chain: Sequence[Mapping[str, float]], settings: Settings,
         # the wall's heat memory a cold start at 85-100 Hz fails where the orbit from a
         # few points back still converges, and one failure would otherwise cold-start
         # every point after it
-        if previous is None or _compatible(solved, solved.map.red, solved.map.switching):
+        if solved.orbit.converged and solved.orbit.periods == 1:
             previous = solved
         if timings is not None:
             timings.append(time.perf_counter() - began)
