@@ -11,6 +11,7 @@ from make_ablation import (
     CASES,
     COLD_START,
     FALLBACK,
+    FALLBACK_D,
     LABELS,
     LEVELS,
     OUT,
@@ -138,7 +139,8 @@ def _names(keys: list[str]) -> str:
     return ", ".join(out[:-1]) + (" and " if len(out) > 1 else "") + out[-1]
 
 
-def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float) -> list[str]:
+def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float,
+             widest: float) -> list[str]:
     """How the scans and cases run by shooting were brought to their regime, from the
     CSVs (the others are the simulated rule's, as the introduction says)."""
     lines = []
@@ -146,21 +148,24 @@ def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float) -
         total, shot = sum(counts.values()), counts.get("periodic", 0)
         if shot:
             lines.append(f"{_name(key)}: {shot} of {total} sides by shooting, "
-                         f"{total - shot} simulated to {fallback:g} s")
+                         f"{total - shot} by the long run")
     if not lines:
         return []
-    rest = [_name(key) for key, counts in reached.items() if not counts.get("periodic")]
+    rest = [key for key, counts in reached.items() if not counts.get("periodic")]
+    said = "; ".join(lines)
     return ["", "**How the runs reached their regime.** With `--regime periodic`: shooting "
             "(docs/periodic.md) along chains of n, each chain started cold from "
             f"{COLD_START:g} s simulated (the wall's heat memory relaxes in 0.2 to 1 s), "
-            "without the subharmonic search; a side is simulated to "
-            f"{fallback:g} s instead where shooting finds no stable orbit of the PWM period "
-            "or its orbit's sampled "
+            "without the subharmonic search; a side is simulated instead (the long run: "
+            f"{fallback:g} s, times (D/{1e3 * widest:g} mm)^2 where the widest line D is "
+            f"wider, {fallback * (0.04 / widest) ** 2:g} s for fig6a/b's 40 mm bladder, "
+            "since the slowest thermal term's time scales with R^2) where shooting finds no "
+            "stable orbit of the PWM period or its orbit's sampled "
             f"period ends more than {gate:g} (1e5 Pa, 1 m/s) from where it began, a gate "
             "set from measurements at level (c), 82-102 Hz: sides within it agreed with 4 s "
             "runs to 0.12 % in amplitude, sides above it, 0.18 to 28, were 0.5 to 14 % off "
             "or reported a subharmonic the runs do not show. "
-            + "; ".join(lines) + "."
+            + said[0].upper() + said[1:] + "."
             + (f" By the simulated rule: {_names(rest)}." if rest else "")]
 
 
@@ -192,7 +197,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         f"{_finished(runs)}, core as built in python/pam/_native/; the results are the CSVs "
         f"of `docs/{rel}/` (one per scan and level, `cases_*.csv`, `runs.json` with the "
         "wall times).",
-        *_reached(k["reached"], RESIDUAL_GATE, FALLBACK),
+        *_reached(k["reached"], RESIDUAL_GATE, FALLBACK, FALLBACK_D),
         "",
         f"**Choices.** b = {k['b']:g}: the critical ratio of SMC's worked example of ISO 6358 "
         "flow characteristics for its solenoid valves (its catalogues' front matter, "

@@ -60,6 +60,10 @@ SWITCHING = 2e-3  # s, a fast direct-acting solenoid valve of this size
 # memories, 0.98 per period, has decayed to 3e-4 by then at 100 Hz (1e-7 at 200 Hz),
 # and the run's last two periods must still repeat to the rule's 0.5 % to count
 FALLBACK = 4.0
+# the widest line FALLBACK is set for: the slowest thermal term relaxes in R^2/(alpha*j0^2)
+# (docs/model.md section 18.2), so a line twice as wide needs a run four times as long
+# (fig6a/b's 40 mm bladder: 64 s, where 4 s would leave 78 % of its initial offset)
+FALLBACK_D = 0.01
 # an orbit whose sampled period ends this far from where it began (1e5 Pa, 1 m/s, max
 # norm) is not taken: measured at level (c), 82-102 Hz, sides at or below 0.03 agreed with
 # 4 s runs within 0.12 % in amplitude, while Anderson's step criterion had stopped on
@@ -162,15 +166,21 @@ def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Setting
     period, and the map is too far from linear for Anderson at some frequencies; a long
     run settles where shooting does not."""
     failed = [i for i, c in enumerate(found) if _no_orbit(c.a) or _no_orbit(c.b)]
-    if not failed:
-        return found
-    again = long_comparisons([pairs[i] for i in failed], settings, where, FALLBACK,
-                             "long runs where shooting found no orbit")
     out = list(found)
-    for i, c in zip(failed, again, strict=True):
-        out[i] = Comparison(c.a if _no_orbit(found[i].a) else found[i].a,
-                            c.b if _no_orbit(found[i].b) else found[i].b, c.near_zero)
+    for end in sorted({fallback_seconds(pairs[i]) for i in failed}):
+        these = [i for i in failed if fallback_seconds(pairs[i]) == end]
+        again = long_comparisons([pairs[i] for i in these], settings, where, end,
+                                 f"{end:g} s runs where shooting found no orbit")
+        for i, c in zip(these, again, strict=True):
+            out[i] = Comparison(c.a if _no_orbit(found[i].a) else found[i].a,
+                                c.b if _no_orbit(found[i].b) else found[i].b, c.near_zero)
     return out
+
+
+def fallback_seconds(pair: tuple[Mapping[str, float], Mapping[str, float]]) -> float:
+    """FALLBACK, scaled with the square of the pair's widest line over FALLBACK_D."""
+    widest = max(params.full(side)[name] for side in pair for name in ("D_L", "D0"))
+    return FALLBACK * max(1.0, (widest / FALLBACK_D) ** 2)
 
 
 def settings_for(regime: str) -> Settings:
