@@ -28,6 +28,10 @@ class CoreError(RuntimeError):
 
 
 _LOADING = threading.Lock()
+# s simulated per communication point at most in Run.advance_to: the core allows 2e6
+# steps between two, and with the wall memories at rtol 1e-6 a run takes about 2e5 per
+# simulated second
+PIECE = 4.0
 
 
 @cache
@@ -181,6 +185,11 @@ class Run:
                                ffi.from_buffer("double[]", out), done, msg, 512):
             raise CoreError(ffi.string(msg).decode())
         return _columns(t, out)
+
+    def advance_to(self, t_end: float) -> dict[str, np.ndarray]:
+        """Advances to t_end through stops PIECE apart; the outputs at t_end."""
+        out = self.advance(np.append(np.arange(PIECE, t_end - 0.5 * PIECE, PIECE), t_end))
+        return {name: column[-1:] for name, column in out.items()}
 
     def profile(self) -> tuple[np.ndarray, np.ndarray]:
         """Node pressures along pipeline (N_L + 1) and bladder (N_0 + 1; Model 2: its

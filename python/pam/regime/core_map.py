@@ -164,7 +164,7 @@ class CoreMap:
         """The state at t_end of a run from rest (a fresh run, so that this map's own
         run keeps its step history out of it)."""
         with core.Run(self.values, rtol=self.rtol) as run:
-            run.advance(np.array([t_end]))
+            run.advance_to(t_end)
             return self.join(*run.state())
 
     def sample(self, z: np.ndarray, periods: int, samples: int) -> dict[str, np.ndarray]:

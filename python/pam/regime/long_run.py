@@ -18,9 +18,6 @@ from pam.regime.base import Settings, near_zero
 from pam.regime.simulate import samples_per_period
 
 LONG = 10.0  # s
-# s simulated per advance at most: the core allows 2e6 steps between two communication
-# points, and with the wall memories at rtol 1e-6 a run takes about 2e5 per second
-PIECE = 4.0
 
 
 @dataclass(frozen=True)
@@ -40,8 +37,7 @@ def last_period(overrides: Mapping[str, float], settings: Settings,
     k = samples_per_period(n, settings.rule)
     last = int(math.floor(end * n + 1e-9))
     with core.Run(values, rtol=settings.rtol) as run:
-        start = (last - 2) / n
-        run.advance(np.append(np.arange(PIECE, start - 0.5 * PIECE, PIECE), start))
+        run.advance_to((last - 2) / n)
         out = run.advance((last - 2 + np.arange(2 * k + 1) / k) / n)
     y = out[settings.quantity]
     before, final = y[:k + 1], y[k:]
