@@ -39,9 +39,9 @@ sys.path.insert(0, str(REPO / "python"))
 from pam import core, params  # noqa: E402
 from pam.analysis import Comparison, Periodic, RepeatRule  # noqa: E402
 from pam.cases import PAPER_CASES  # noqa: E402
-from pam.executor import Executor  # noqa: E402
+from pam.executor import Executor, map_ordered  # noqa: E402
 from pam.regime import Settings, shooting  # noqa: E402
-from pam.regime.long_run import long_comparisons  # noqa: E402
+from pam.regime.long_run import LongJob, run_long  # noqa: E402
 from pam.scan import ScanResult, Sides, compare_many, model_pair, scan_pairs  # noqa: E402
 from pam.tables import write_columns  # noqa: E402
 
@@ -161,20 +161,20 @@ def run_scan(out: Path, waveform: str, name: str, values: list[float],
 def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
                          where: Executor) -> list[Comparison]:
     """The periodic regime's points where shooting found no stable orbit, or one whose
-    residual is above RESIDUAL_GATE, simulated to FALLBACK seconds instead (their regime
+    residual is above RESIDUAL_GATE, simulated for fallback_seconds instead (their regime
     column says so): with the wall memories the slowest multipliers reach 0.98 per
     period, and the map is too far from linear for Anderson at some frequencies; a long
     run settles where shooting does not."""
-    failed = [i for i, c in enumerate(found) if _no_orbit(c.a) or _no_orbit(c.b)]
-    out = list(found)
-    for end in sorted({fallback_seconds(pairs[i]) for i in failed}):
-        these = [i for i in failed if fallback_seconds(pairs[i]) == end]
-        again = long_comparisons([pairs[i] for i in these], settings, where, end,
-                                 f"{end:g} s runs where shooting found no orbit")
-        for i, c in zip(these, again, strict=True):
-            out[i] = Comparison(c.a if _no_orbit(found[i].a) else found[i].a,
-                                c.b if _no_orbit(found[i].b) else found[i].b, c.near_zero)
-    return out
+    jobs = {(i, k): LongJob(dict(pairs[i][k]), settings, fallback_seconds(pairs[i]))
+            for i, c in enumerate(found) for k, side in enumerate((c.a, c.b))
+            if _no_orbit(side)}
+    # only the sides without an orbit, the longest runs first so that none is left last
+    order = sorted(jobs, key=lambda key: -jobs[key].end)
+    again = dict(zip(order, map_ordered(run_long, [jobs[key] for key in order], where,
+                                        "long runs where shooting found no orbit"),
+                     strict=True))
+    return [Comparison(again.get((i, 0), c.a), again.get((i, 1), c.b), c.near_zero)
+            for i, c in enumerate(found)]
 
 
 def fallback_seconds(pair: tuple[Mapping[str, float], Mapping[str, float]]) -> float:
