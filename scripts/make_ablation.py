@@ -124,38 +124,46 @@ def _cost(columns: Mapping[str, np.ndarray], wall: float, workers: int) -> dict:
             "cpu_s_per_simulated_s": wall * workers / simulated if simulated else math.nan}
 
 
+def _measured(partial: Path, pairs: list, settings: Settings, where: Executor,
+              resume: bool, chunk: int, desc: str, along: str | None = None
+              ) -> tuple[list[Comparison], float]:
+    """Every pair compared, `chunk` pairs at a time; the chunks done are kept in the
+    pickle `partial` until all are, so that with `resume` an interrupted run of the same
+    pairs and settings goes on from its last whole chunk (the full-option runs take
+    hours). The comparisons and the wall time they took."""
+    done: dict = pickle.loads(partial.read_bytes()) if resume and partial.exists() else {}
+    if done.get("pairs") != pairs or done.get("settings") != settings:
+        done = {"pairs": pairs, "settings": settings, "points": [], "wall_s": 0.0}
+    while len(done["points"]) < len(pairs):
+        began = time.perf_counter()
+        part = pairs[len(done["points"]):len(done["points"]) + chunk]
+        found = compare_many(part, settings, where,
+                             f"{desc} from pair {len(done['points'])}", along=along)
+        done["points"] += _long_where_no_orbit(part, found, settings, where)
+        done["wall_s"] += time.perf_counter() - began
+        partial.write_bytes(pickle.dumps(done))
+    return done["points"], done["wall_s"]
+
+
 def run_scan(out: Path, waveform: str, name: str, values: list[float],
              where: Executor, settings: Settings, resume: bool, chunk: int = 50) -> None:
-    """The scan of one level, measured `chunk` points at a time; each chunk is kept in a
-    pickle beside the CSV until the scan is whole, so that with `resume` an interrupted
-    scan of the same values and settings goes on from its last whole chunk (the
-    full-option scans run for hours)."""
+    """The scan of one level, 50 points (two chains per worker) at a time."""
     path = out / f"scan_{waveform}_{name}.csv"
     partial = path.with_suffix(".partial.pkl")
     base = {"waveform": WAVEFORMS[waveform]}
     common, sides = level(name, base)
-    done: dict = pickle.loads(partial.read_bytes()) if resume and partial.exists() else {}
-    if done.get("values") != values or done.get("settings") != settings:
-        done = {"values": values, "settings": settings, "points": [], "wall_s": 0.0}
-    while len(done["points"]) < len(values):
-        began = time.perf_counter()
-        part = values[len(done["points"]):len(done["points"]) + chunk]
-        pairs = scan_pairs({**base, **common}, "n", part, sides)
-        found = compare_many(pairs, settings, where,
-                             f"scan {waveform} {name} from {part[0]:.4g} Hz", along="n")
-        done["points"] += _long_where_no_orbit(pairs, found, settings, where)
-        done["wall_s"] += time.perf_counter() - began
-        partial.write_bytes(pickle.dumps(done))
-    result = ScanResult("n", np.asarray(values), done["points"])
+    pairs = scan_pairs({**base, **common}, "n", values, sides)
+    points, wall = _measured(partial, pairs, settings, where, resume, chunk,
+                             f"scan {waveform} {name}", along="n")
+    result = ScanResult("n", np.asarray(values), points)
     # the regime of each side: where shooting found no orbit a side was simulated
-    columns = {**result.columns(), "regime1": np.array([p.a.regime for p in done["points"]]),
-               "regime2": np.array([p.b.regime for p in done["points"]])}
+    columns = {**result.columns(), "regime1": np.array([p.a.regime for p in points]),
+               "regime2": np.array([p.b.regime for p in points])}
     write_columns(path, columns, fmt="%.17g")
-    _record(out, f"scan {waveform} {name}", {**_cost(columns, done["wall_s"], where.workers),
+    _record(out, f"scan {waveform} {name}", {**_cost(columns, wall, where.workers),
                                         "bands": result.bands(), "overrides": common})
     partial.unlink()
-    print(f"scan {waveform} {name}: {done['wall_s']:.0f} s, bands {result.bands()}",
-          flush=True)
+    print(f"scan {waveform} {name}: {wall:.0f} s, bands {result.bands()}", flush=True)
 
 
 def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
@@ -204,9 +212,10 @@ def _no_orbit(side: Periodic) -> bool:
                                           or side.residual > RESIDUAL_GATE)
 
 
-def run_cases(out: Path, waveform: str, where: Executor, settings: Settings) -> None:
+def run_cases(out: Path, waveform: str, where: Executor, settings: Settings,
+              resume: bool) -> None:
     """Every paper case (its geometry; the sine of the paper, or the square PWM at the
-    default duty) at every level, in one batch."""
+    default duty) at every level, a case at a time."""
     keys, pairs = [], []
     for case in CASES:
         base = {**PAPER_CASES[case], "waveform": WAVEFORMS[waveform]}
@@ -214,10 +223,9 @@ def run_cases(out: Path, waveform: str, where: Executor, settings: Settings) -> 
             common, sides = level(name, base)
             keys.append((case, name))
             pairs.append(model_pair({**base, **common}, sides))
-    began = time.perf_counter()
-    points = _long_where_no_orbit(pairs, compare_many(pairs, settings, where,
-                                                      f"cases {waveform}"), settings, where)
-    wall = time.perf_counter() - began
+    path = out / f"cases_{waveform}.csv"
+    points, wall = _measured(path.with_suffix(".partial.pkl"), pairs, settings, where,
+                             resume, len(levels_for(waveform)), f"cases {waveform}")
     columns = {"case": [CASES.index(c) for c, _ in keys],
                "level": [LEVELS.index(n) for _, n in keys],
                "A1_Pa": [p.a.amplitude for p in points],
@@ -229,9 +237,10 @@ def run_cases(out: Path, waveform: str, where: Executor, settings: Settings) -> 
                "settled2_s": [p.b.time for p in points],
                "regime1": np.array([p.a.regime for p in points]),
                "regime2": np.array([p.b.regime for p in points])}
-    write_columns(out / f"cases_{waveform}.csv", columns, fmt="%.17g")
+    write_columns(path, columns, fmt="%.17g")
     _record(out, f"cases {waveform}", {**_cost(columns, wall, where.workers), "cases": CASES,
                                   "levels": list(levels_for(waveform))})
+    path.with_suffix(".partial.pkl").unlink()
     print(f"cases {waveform}: {wall:.0f} s", flush=True)
 
 
@@ -331,7 +340,7 @@ def main() -> None:
         values = [float(v) for v in np.linspace(5.0, 200.0, args.points)]
         for waveform in args.waveform:
             if not (args.resume and (out / f"cases_{waveform}.csv").exists()):
-                run_cases(out, waveform, where, settings_for(args.regime))
+                run_cases(out, waveform, where, settings_for(args.regime), args.resume)
             for name in levels_for(waveform):
                 if name in args.levels and not (
                         args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
