@@ -17,11 +17,14 @@ from make_ablation import (
     OUT,
     RESIDUAL_GATE,
     WAVEFORMS,
+    fallback_seconds,
     levels_for,
 )
 from scipy import signal
 
 from pam.analysis import bands
+from pam.cases import PAPER_CASES
+from pam.scan import model_pair
 
 
 def _medians(by_level: dict, key: str, lo: str, hi: str) -> str:
@@ -170,7 +173,8 @@ def _reached(reached: dict[str, dict[str, int]], gate: float, fallback: float,
             "relaxes in 0.2 to 1 s), "
             "without the subharmonic search; a side is simulated instead (the long run: "
             f"{fallback:g} s, times (D/{1e3 * widest:g} mm)^2 where the widest line D is "
-            f"wider, {fallback * (0.04 / widest) ** 2:g} s for fig6a/b's 40 mm bladder, "
+            f"wider, {fallback_seconds(model_pair(PAPER_CASES['fig6a'])):g} s for fig6a/b's "
+            "40 mm bladder, "
             "since the slowest thermal term's time scales with R^2) where shooting finds no "
             "stable orbit of the PWM period or its orbit's sampled "
             f"period ends more than {gate:g} (1e5 Pa, 1 m/s) from where it began, a gate "
