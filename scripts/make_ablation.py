@@ -10,7 +10,7 @@ geometry (the defaults), by model fidelity:
   (e) (d) with a 2 ms valve (t_open = t_close = 2 ms).
 
     .venv/bin/python scripts/make_ablation.py [--workers 2] [--waveform sine square]
-        [--points 200] [--resume] [--render-only]
+        [--points 200] [--regime periodic] [--resume] [--render-only]
 
 Every result is written as soon as it is measured (one CSV per scan and fidelity level,
 cases.csv, runs.json with the wall times), so --resume continues an interrupted run.
@@ -322,8 +322,9 @@ def main() -> None:
     parser.add_argument("--points", type=int, default=200)
     parser.add_argument("--levels", nargs="+", choices=LEVELS, default=list(LEVELS),
                         help="the fidelity levels whose scans are run")
-    parser.add_argument("--regime", choices=("simulate", "periodic"), default="simulate",
-                        help="how the scans reach the periodic regime (pam scan --regime)")
+    parser.add_argument("--regime", choices=("simulate", "periodic"), default="periodic",
+                        help="how the scans reach the periodic regime (pam scan --regime); "
+                             "the committed results are by shooting")
     parser.add_argument("--out", type=Path, default=OUT)
     parser.add_argument("--resume", action="store_true",
                         help="keep the CSVs already written, run the others")
