@@ -62,7 +62,11 @@ from pam import tube_acoustics as ta  # noqa: E402 (after the sys.path insert)
 OUTPUT = ROOT / "c_src" / "pam_kernels.c"
 TARGET = 0.01  # maximum relative error of both measures over the band
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
-EXTRA_ROWS = 2  # terms reported beyond the chosen count, to show the trend
+# Terms fitted beyond the chosen count. None: those fits are not reproducible across
+# BLAS kernels (7 Zielke terms: max error 8.9e-4 with OpenBLAS's SkylakeX kernels,
+# 1.7e-3 with its Haswell ones; the minimax lands in another local minimum), so the
+# file would depend on the CPU that wrote it. The counts up to the chosen one agree.
+EXTRA_ROWS = 0
 WO_BAND = (0.3, 100.0)
 WO_THERMAL = (0.25, 100.0)
 RE_BAND = (2e3, 1e8)

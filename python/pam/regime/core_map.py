@@ -85,13 +85,14 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
     y0 = core.linearise(values, t)[0]
     size = np.where(y0 >= 1.0, y0, np.where(y0 > 0.0, y0, 1.0))
     rng = np.random.default_rng(0)  # fixed probes: the same reduction every time
-    blocks, rates, unused = [], [], np.ones(y0.size, bool)
+    blocks, rates, unused, physical = [], [], np.ones(y0.size, bool), []
     for k in range(_PROBES if y0.size <= 100 else 1):
         spread = rng.uniform(-0.2, 0.2, y0.size)
         y = np.where(y0 > 0.0, y0 * (1.0 + spread), 10.0 * spread)
         _, ydot, jac = core.linearise(values, t + k * 0.3 / values["n"], y)
         blocks.append(jac * size[None, :] / size[:, None])
         rates.append(ydot / size)
+        physical += [jac, ydot[:, None]]
         unused &= ~np.any(jac != 0.0, axis=0)  # a counter: nothing depends on it
     u, s, _ = np.linalg.svd(np.hstack(blocks))
     found = _invariant(u[:, s <= 1e-10 * s[0]], np.column_stack(rates))
@@ -108,7 +109,31 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
         drop.append(j)
         others = np.arange(c.shape[0]) != row
         work[others] -= np.outer(work[others, j] / work[row, j], work[row])
-    return Reduction(y0, c, drop)
+    return Reduction(y0, _polished(drop, np.hstack(physical)) if drop else c, drop)
+
+
+def _polished(drop: Sequence[int], m: np.ndarray) -> np.ndarray:
+    """The invariants again, one per dropped component j: c[j] = 1, c = 0 at the other
+    dropped ones, the rest solved from c.m = 0 (m: the probes' Jacobians and rates side
+    by side), equilibrated, with one refinement whose residual is summed in extended
+    precision. The SVD's null vectors carry its normwise error over a Jacobian whose
+    entries span orders of magnitude: 4e-8 relative in the masses' coefficients at
+    N = 4 (uniform segments, unequal coefficients), which moved a restored m_in by as
+    much, differently on every BLAS. Solved so, they are uniform to 1e-12."""
+    keep = np.setdiff1d(np.arange(m.shape[0]), drop)
+    row = np.abs(m).max(axis=0)
+    row[row == 0.0] = 1.0
+    a = m[keep].T / row[:, None]
+    col = np.abs(a).max(axis=0)
+    col[col == 0.0] = 1.0
+    a /= col[None, :]
+    c = np.zeros((len(drop), m.shape[0]))
+    for r, j in enumerate(drop):
+        c[r, j] = 1.0
+        for _ in range(2):  # the solve, then its refinement
+            residual = (c[r].astype(np.longdouble) @ m.astype(np.longdouble)).astype(float)
+            c[r, keep] -= np.linalg.lstsq(a, residual / row, rcond=None)[0] / col
+    return c
 
 
 def _invariant(candidates: np.ndarray, rates: np.ndarray) -> np.ndarray:
