@@ -44,13 +44,15 @@ def test_the_orbit_is_where_a_long_run_ends(overrides):
 
 def test_the_fmus_default_tolerance_leaves_the_orbits_in_the_solvers_noise():
     # at rtol 1e-6 (the units' default, not the orbits') the shooting stops where the
-    # integration noise of the lift lets it, 1 % off on converged lines at 125 Hz
+    # integration noise lets it: its orbit's residual stays an order of magnitude above
+    # the one at RTOL. Where in that noise it stops is chance (converged lines, 125 Hz,
+    # five starts: vibration 0.25 to 1.0 % off a long run at 1e-6, 0.02 to 0.16 % at
+    # 1e-8), the noise floor is not (residuals 0.9e-3 to 1.9e-3 against 0.4e-4 to 1.1e-4)
     chain = tuple(Task({"N_L": 32, "N_0": 32, "n": n}) for n in (109.89010989010988, 125.0))
     loose, tight = (solve_chain(LoopChain(chain, rtol=rtol))[-1] for rtol in (1e-6, 1e-8))
     run = simulated(dict(chain[-1].overrides), 6.0)
-    error = abs(tight.vibration / run.vibration - 1)
-    assert error < 2e-3
-    assert abs(loose.vibration / run.vibration - 1) > 5 * error
+    assert abs(tight.vibration / run.vibration - 1) < 2e-3
+    assert loose.residual > 5 * tight.residual
 
 
 def test_a_chain_of_frequencies_gives_each_point_s_own_orbit():

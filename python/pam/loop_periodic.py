@@ -43,14 +43,15 @@ RETRIES = (2.0, 8.0)
 # 1e-6 the lift's integration error (about 1e-6 of x, 70 nm) is 7 times the shooting
 # tolerance on it, so that Anderson wanders in that noise: on the converged lines at
 # 125 Hz, from a neighbour's orbit, it stopped 7.8 % off a long run's vibration on its
-# step alone and 0.9 % off with the residual test below; at 1e-8, 0.07 % and 0.04 %,
-# in fewer period integrations (tests/test_loop_periodic.py)
+# step alone; with the residual test below, from five starts, 0.25 to 1.0 % off at
+# 1e-6 and 0.02 to 0.16 % at 1e-8, the orbits' residuals 0.9e-3 to 1.9e-3 against
+# 0.4e-4 to 1.1e-4 (tests/test_loop_periodic.py)
 RTOL = 1e-8
 # Anderson also waits for the residual ||Phi(u) - u||: with the loop's slowest
 # multiplier mu at 0.97 to 0.99 a small accelerated step is no sign of being close, the
 # distance to the orbit is about the residual / (1 - mu). 2e-5 (scaled: 2 nm of lift,
 # three times its integration noise at RTOL) keeps that within 0.2 um at mu = 0.99: at
-# the converged lines' 125 Hz the vibration is then within 0.1 % of a long run's from
+# the converged lines' 125 Hz the vibration is then within 0.16 % of a long run's from
 # every start tried, where the step alone stopped 0.8 % off from one of them
 OPTIONS = shooting.Options(residual_tol=2e-5)
 
