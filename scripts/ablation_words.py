@@ -130,10 +130,10 @@ _SINE_AGAINST = (
     "points: Model 2 +0.5 to +10.4 % (median +5.4 %) and +0.5 to +10.2 % (median "
     "+6.7 %), Model 1 -18 to +29 % and -18 to +28 % (median +1.6 % at both); the "
     "verdict moved at 5 points at (c), 26.6, 40.3 and 45.2 to 47.1 Hz, and at 38.3 Hz "
-    "at (d), all now undesirable. The sine cases at levels (c) and (d): at the 10 mm lines Model 1 "
-    "-1.2 to +4.1 %, Model 2 +4.4 to +7.5 %; at fig6a/b's 40 mm bladder Model 1 +6.1 "
-    "to +19.3 %, Model 2 +15.4 to +18.7 %. At levels (a) and (b) the rule and shooting "
-    "agree to 0.12 % in the cases; in the sine scan at level (a) the rule reached no "
+    "at (d), all now undesirable. The sine cases at levels (c) and (d): at the 10 mm "
+    "lines Model 1 -1.2 to +4.1 %, Model 2 +4.4 to +7.5 %; at fig6a/b's 40 mm bladder "
+    "Model 1 +6.1 to +19.3 %, Model 2 +15.4 to +18.7 %. At levels (a) and (b) the rule "
+    "and shooting agree to 0.12 % in the cases; in the sine scan at level (a) the rule reached no "
     "regime for Model 1 at 108 points (above 91 Hz, where its amplitude is below 1 kPa "
     "and the rule's 0.5 % is below the integration's noise), shooting at every point.")
 
@@ -156,8 +156,7 @@ def _early(reached: dict[str, dict[str, int]]) -> list[str]:
             "brought to its regime by shooting (and the long run where it finds no "
             "orbit), because the simulated rule stops too early with the wall memories. "
             + _RULE_MEASURED + " The rule's results were committed before these were "
-            "regenerated; against shooting's, " + _SQUARE_AGAINST[0].lower()
-            + _SQUARE_AGAINST[1:] + " " + _SINE_AGAINST,
+            "regenerated. " + _SQUARE_AGAINST + " " + _SINE_AGAINST,
             "",
         ]
     return [

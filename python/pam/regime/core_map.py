@@ -85,15 +85,18 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
     y0 = core.linearise(values, t)[0]
     size = np.where(y0 >= 1.0, y0, np.where(y0 > 0.0, y0, 1.0))
     rng = np.random.default_rng(0)  # fixed probes: the same reduction every time
-    blocks, rates, unused, physical = [], [], np.ones(y0.size, bool), []
+    blocks, rates, unused = [], [], np.ones(y0.size, bool)
     for k in range(_PROBES if y0.size <= 100 else 1):
         spread = rng.uniform(-0.2, 0.2, y0.size)
         y = np.where(y0 > 0.0, y0 * (1.0 + spread), 10.0 * spread)
         _, ydot, jac = core.linearise(values, t + k * 0.3 / values["n"], y)
-        blocks.append(jac * size[None, :] / size[:, None])
-        rates.append(ydot / size)
-        physical += [jac, ydot[:, None]]
+        blocks.append(jac)
+        rates.append(ydot)
         unused &= ~np.any(jac != 0.0, axis=0)  # a counter: nothing depends on it
+    physical = np.hstack([part for jac, ydot in zip(blocks, rates, strict=True)
+                          for part in (jac, ydot[:, None])])
+    blocks = [jac * size[None, :] / size[:, None] for jac in blocks]
+    rates = [ydot / size for ydot in rates]
     u, s, _ = np.linalg.svd(np.hstack(blocks))
     found = _invariant(u[:, s <= 1e-10 * s[0]], np.column_stack(rates))
     c = found.T / size[None, :]  # back to physical units
@@ -109,7 +112,7 @@ def reduction(values: Mapping[str, float], t: float) -> Reduction:
         drop.append(j)
         others = np.arange(c.shape[0]) != row
         work[others] -= np.outer(work[others, j] / work[row, j], work[row])
-    return Reduction(y0, _polished(drop, np.hstack(physical)) if drop else c, drop)
+    return Reduction(y0, _polished(drop, physical), drop)
 
 
 def _polished(drop: Sequence[int], m: np.ndarray) -> np.ndarray:
@@ -127,11 +130,12 @@ def _polished(drop: Sequence[int], m: np.ndarray) -> np.ndarray:
     col = np.abs(a).max(axis=0)
     col[col == 0.0] = 1.0
     a /= col[None, :]
+    wide = m.astype(np.longdouble)
     c = np.zeros((len(drop), m.shape[0]))
     for r, j in enumerate(drop):
         c[r, j] = 1.0
         for _ in range(2):  # the solve, then its refinement
-            residual = (c[r].astype(np.longdouble) @ m.astype(np.longdouble)).astype(float)
+            residual = (c[r].astype(np.longdouble) @ wide).astype(float)
             c[r, keep] -= np.linalg.lstsq(a, residual / row, rcond=None)[0] / col
     return c
 
