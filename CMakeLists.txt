@@ -40,10 +40,10 @@ set_target_properties(sundials_cvode PROPERTIES IMPORTED_LOCATION "${SUNDIALS_CV
 # the configure step holds the two equal.
 set(PAM_CORE_SOURCES
     c_src/pam_params.c c_src/pam_geometry.c c_src/pam_valve.c c_src/pam_flow_laws.c
-    c_src/pam_layout.c c_src/pam_pipeline.c c_src/pam_cell1.c c_src/pam_cell2.c
+    c_src/pam_layout.c c_src/pam_pipeline.c c_src/pam_model1.c c_src/pam_model2.c
     c_src/pam_lines.c c_src/pam_lines_jacobian.c c_src/pam_wall.c c_src/pam_kernels.c
-    c_src/pam_model.c c_src/pam_solver.c c_src/pam_variables.c
-    c_src/pam_unit.c c_src/fmu_config.c)
+    c_src/pam_model.c c_src/cvode_solver.c c_src/pam_variables.c
+    c_src/pam_unit.c c_src/fmu_table.c)
 set(FMI_SHARED_SOURCES c_src/fmu_glue.c c_src/fmu_state.c)
 set(FMI2_GLUE_SOURCES
     c_src/fmi2_glue.c c_src/fmi2_log.c c_src/fmi2_rules.c c_src/fmi2_values.c
@@ -52,16 +52,16 @@ set(PAM_FMI2_SOURCES ${FMI2_GLUE_SOURCES} c_src/pam_fmu.c)
 # pam3.fmu: the same core through the FMI 3.0 glue, with pam's FMI 3.0 additions
 set(FMI3_GLUE_SOURCES
     c_src/fmi3_glue.c c_src/fmi3_log.c c_src/fmi3_rules.c c_src/fmi3_values.c
-    c_src/fmi3_types.c c_src/fmi3_state.c c_src/fmi3_unsupported.c ${FMI_SHARED_SOURCES})
-set(PAM_FMI3_SOURCES ${FMI3_GLUE_SOURCES} c_src/pam3_unit.c)
+    c_src/fmi3_refused_types.c c_src/fmi3_state.c c_src/fmi3_unsupported.c ${FMI_SHARED_SOURCES})
+set(PAM_FMI3_SOURCES ${FMI3_GLUE_SOURCES} c_src/pam_fmi3_binding.c)
 # muscle.fmu: the muscle and its load, integrated by the same CVODE wrapper
 set(MUSCLE_SOURCES
     c_src/muscle_law.c c_src/muscle_model.c c_src/muscle_variables.c c_src/muscle_unit.c
-    c_src/pam_solver.c c_src/fmu_config.c)
+    c_src/cvode_solver.c c_src/fmu_table.c)
 # controller.fmu: the sampled position law, no ODE and no SUNDIALS
 set(CONTROLLER_SOURCES
     c_src/controller_law.c c_src/controller_variables.c c_src/controller_unit.c
-    c_src/fmu_config.c)
+    c_src/fmu_table.c)
 # every FMU of the project (cmake/fmu.cmake), pam.fmu first
 set(PAM_FMU_NAMES pam muscle controller pam3)
 include(cmake/source_files.cmake)

@@ -24,17 +24,16 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false">
     <SourceFiles>
+      <File name="cvode_solver.c"/>
       <File name="fmi2_glue.c"/>
       <File name="fmi2_log.c"/>
       <File name="fmi2_rules.c"/>
       <File name="fmi2_state.c"/>
       <File name="fmi2_status.c"/>
       <File name="fmi2_values.c"/>
-      <File name="fmu_config.c"/>
       <File name="fmu_glue.c"/>
       <File name="fmu_state.c"/>
-      <File name="pam_cell1.c"/>
-      <File name="pam_cell2.c"/>
+      <File name="fmu_table.c"/>
       <File name="pam_flow_laws.c"/>
       <File name="pam_fmu.c"/>
       <File name="pam_geometry.c"/>
@@ -43,9 +42,10 @@
       <File name="pam_lines.c"/>
       <File name="pam_lines_jacobian.c"/>
       <File name="pam_model.c"/>
+      <File name="pam_model1.c"/>
+      <File name="pam_model2.c"/>
       <File name="pam_params.c"/>
       <File name="pam_pipeline.c"/>
-      <File name="pam_solver.c"/>
       <File name="pam_unit.c"/>
       <File name="pam_valve.c"/>
       <File name="pam_variables.c"/>

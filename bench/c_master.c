@@ -25,7 +25,7 @@
 
 #include "fmi2Functions.h"
 #include "pam_api.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 typedef struct {
     fmi2InstantiateTYPE *instantiate;

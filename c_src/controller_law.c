@@ -8,7 +8,7 @@ static const double INDEX_LIMIT = 4e18;
 /* a sample index travels in an FMU state as a double: exact below 2^53 */
 static const double EXACT_INDEX = 9007199254740992.0;
 
-/* The controller links no SUNDIALS, so not pam_solver.c's pam_time_tol: the same
+/* The controller links no SUNDIALS, so not cvode_solver.c's ode_time_tol: the same
  * allowance, so that both FMUs take the same instants for period starts. */
 double controller_time_tol(double t) { return 1e-9 * fmax(1.0, fabs(t)); }
 

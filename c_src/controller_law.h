@@ -25,7 +25,7 @@ typedef struct {
                       * the last sample's period, m.s */
 } controller_state;
 
-/* Time comparisons allow this much drift: the glue's and pam_time_tol's allowance. */
+/* Time comparisons allow this much drift: the glue's and ode_time_tol's allowance. */
 double controller_time_tol(double t);
 
 void controller_start(controller_state *s, double t0);

@@ -10,7 +10,7 @@
 
 typedef char outputs_fit[CONTROLLER_NOUT <= FMU_MAX_OUTPUTS ? 1 : -1];
 
-/* Samples one step may take: a bound on its work (milliseconds), as pam_solver bounds
+/* Samples one step may take: a bound on its work (milliseconds), as cvode_solver bounds
  * CVODE's, so that an absurd step fails with a message instead of hanging. At 40 Hz it
  * is a step of about seven hours. */
 static const long long MAX_SAMPLES_PER_STEP = 1000000;

@@ -11,7 +11,7 @@ static const char *const KIND_NAMES[] = {"a Real", "an Integer", "a Boolean"};
 /* Row of vr in the table, if it holds a variable of that kind. */
 static int row_of(const fmi2_instance *inst, fmi2ValueReference vr, int kind)
 {
-    const int row = fmu_config_row(inst->fmu.cls, vr);
+    const int row = fmu_table_row(inst->fmu.cls, vr);
     return (row >= 0 && inst->fmu.cls->vars[row].kind == kind) ? row : -1;
 }
 
@@ -113,7 +113,7 @@ fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nv
         }
         const int row = row_of(inst, vr[i], FMU_REAL);
         if (row < 0) return unknown(inst, "fmi2GetReal", i, vr[i], FMU_REAL);
-        value[i] = fmu_config_get(fi->cls, fi->config, row);
+        value[i] = fmu_table_get(fi->cls, fi->config, row);
     }
     return fmi2OK;
 }
@@ -128,7 +128,7 @@ static fmi2Status get_whole(fmi2Component c, fmi2_function fn, const fmi2ValueRe
     for (size_t i = 0; i < nvr; ++i) {
         const int row = row_of(inst, vr[i], kind);
         if (row < 0) return unknown(inst, name, i, vr[i], kind);
-        value[i] = (int)fmu_config_get(inst->fmu.cls, inst->fmu.config, row);
+        value[i] = (int)fmu_table_get(inst->fmu.cls, inst->fmu.config, row);
     }
     return fmi2OK;
 }

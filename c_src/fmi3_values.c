@@ -42,14 +42,14 @@ int fmi3_array_index(const fmi3_instance *inst, unsigned vr)
 
 size_t fmi3_array_length(const fmi3_instance *inst, int k)
 {
-    const int row = fmu_config_row(inst->fmu.cls, inst->cls3->arrays[k].size_vr);
-    return (size_t)fmu_config_get(inst->fmu.cls, inst->fmu.config, row);
+    const int row = fmu_table_row(inst->fmu.cls, inst->cls3->arrays[k].size_vr);
+    return (size_t)fmu_table_get(inst->fmu.cls, inst->fmu.config, row);
 }
 
 /* Row of vr in the table, if it holds a variable of that type. */
 static int row_of(const fmi3_instance *inst, fmi3ValueReference vr, int type)
 {
-    const int row = fmu_config_row(inst->fmu.cls, vr);
+    const int row = fmu_table_row(inst->fmu.cls, vr);
     return (row >= 0 && fmi3_row_type(inst, row) == type) ? row : -1;
 }
 
@@ -162,7 +162,7 @@ static fmi3Status get_values(fmi3Instance instance, const char *fn, const fmi3Va
     if (!count_ok(inst, fn, n_values, nvr)) return fmi3Error;
     for (size_t i = 0; i < nvr; ++i)
         put(values, type, i,
-            fmu_config_get(inst->fmu.cls, inst->fmu.config, row_of(inst, vr[i], type)));
+            fmu_table_get(inst->fmu.cls, inst->fmu.config, row_of(inst, vr[i], type)));
     return fmi3OK;
 }
 
@@ -219,7 +219,7 @@ fmi3Status fmi3GetFloat64(fmi3Instance instance, const fmi3ValueReference vr[], 
         } else if (vr[i] == inst->cls3->time_vr) {
             values[at++] = fi->unit ? fi->cls->time(fi->unit) : fi->t_start;
         } else {
-            values[at++] = fmu_config_get(fi->cls, fi->config, row_of(inst, vr[i], FMI3_FLOAT64));
+            values[at++] = fmu_table_get(fi->cls, fi->config, row_of(inst, vr[i], FMI3_FLOAT64));
         }
     }
     free(block);

@@ -128,7 +128,7 @@ void fmu_defaults(fmu_instance *fi)
 {
     fi->cls->destroy(fi->unit);
     fi->unit = NULL;
-    fmu_config_defaults(fi->cls, fi->config);
+    fmu_table_defaults(fi->cls, fi->config);
     fi->t_start = 0.0;
     fi->t_stop = INFINITY;
     fi->stop_defined = 0;
@@ -155,7 +155,7 @@ int fmu_experiment(fmu_instance *fi, const char *fn, int tolerance_defined, doub
 int fmu_start(fmu_instance *fi, const char *fn)
 {
     char msg[256];
-    if (fmu_config_check(fi->cls, fi->config, msg, sizeof msg))
+    if (fmu_table_check(fi->cls, fi->config, msg, sizeof msg))
         return fmu_fail(fi, "%s: %s", fn, msg);
     fi->unit = fi->cls->create(fi->config, fi->t_start, fi->rtol, fmu_unit_message, fi);
     if (!fi->unit) return fmu_fail(fi, "%s: the solver could not be created", fn);
@@ -232,8 +232,8 @@ int fmu_arguments_ok(fmu_instance *fi, const char *fn, const void *vr, size_t nv
 int fmu_store(fmu_instance *fi, const char *fn, int row, double value)
 {
     char msg[256];
-    const double before = fmu_config_get(fi->cls, fi->config, row);
-    if (fmu_config_set(fi->cls, fi->config, row, value, msg, sizeof msg))
+    const double before = fmu_table_get(fi->cls, fi->config, row);
+    if (fmu_table_set(fi->cls, fi->config, row, value, msg, sizeof msg))
         return fmu_fail(fi, "%s: %s", fn, msg);
     /* the unit reads its inputs in place; it needs to know only whether to restart */
     if (fi->unit && fi->cls->vars[row].causality == FMU_INPUT && before != value)

@@ -122,7 +122,7 @@ int fmu_state_get(fmu_instance *fi, const char *fn, void **state)
     s->t_stop = fi->t_stop;
     s->rtol = fi->rtol;
     s->t_last_success = fi->t_last_success;
-    for (uint32_t i = 0; i < nconfig; ++i) s->values[i] = fmu_config_get(cls, fi->config, (int)i);
+    for (uint32_t i = 0; i < nconfig; ++i) s->values[i] = fmu_table_get(cls, fi->config, (int)i);
     if (nunit) cls->save(fi->unit, s->values + nconfig);
     *state = s;
     return FMU_OK;
@@ -132,9 +132,9 @@ int fmu_state_get(fmu_instance *fi, const char *fn, void **state)
 static const char *read_config(const fmu_unit_class *cls, const snapshot *s, void *config,
                                char *msg, size_t msg_len)
 {
-    fmu_config_defaults(cls, config);
+    fmu_table_defaults(cls, config);
     for (uint32_t i = 0; i < s->nconfig; ++i)
-        if (fmu_config_set(cls, config, (int)i, s->values[i], msg, msg_len)) return msg;
+        if (fmu_table_set(cls, config, (int)i, s->values[i], msg, msg_len)) return msg;
     /* combinations are checked when initialization ends, so only a running state has them */
     if (s->nunit && cls->check(config, msg, msg_len)) return msg;
     return NULL;

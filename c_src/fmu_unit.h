@@ -64,14 +64,14 @@ typedef struct fmu_unit_class {
 } fmu_unit_class;
 
 /* The table operations, for any unit's table. */
-void fmu_config_defaults(const fmu_unit_class *cls, void *config);
-double fmu_config_get(const fmu_unit_class *cls, const void *config, int row);
+void fmu_table_defaults(const fmu_unit_class *cls, void *config);
+double fmu_table_get(const fmu_unit_class *cls, const void *config, int row);
 /* 0, or -1 with a message naming the variable and the value */
-int fmu_config_set(const fmu_unit_class *cls, void *config, int row, double value, char *msg,
-                   size_t msg_len);
+int fmu_table_set(const fmu_unit_class *cls, void *config, int row, double value, char *msg,
+                  size_t msg_len);
 /* every value within its bounds, then the unit's combinations */
-int fmu_config_check(const fmu_unit_class *cls, const void *config, char *msg, size_t msg_len);
+int fmu_table_check(const fmu_unit_class *cls, const void *config, char *msg, size_t msg_len);
 /* the table row of a value reference, or -1 */
-int fmu_config_row(const fmu_unit_class *cls, unsigned vr);
+int fmu_table_row(const fmu_unit_class *cls, unsigned vr);
 
 #endif

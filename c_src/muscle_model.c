@@ -72,7 +72,7 @@ int muscle_model_rhs(const muscle_model *m, const double *y, double *ydot)
     return isfinite(ydot[MUSCLE_STATE_V]) ? 0 : 1;
 }
 
-void muscle_model_jacobian(const muscle_model *m, const double *y, pam_jac_add add, void *ctx)
+void muscle_model_jacobian(const muscle_model *m, const double *y, ode_jac_add add, void *ctx)
 {
     const muscle_params *par = m->par;
     const double x = y[MUSCLE_STATE_X], v = y[MUSCLE_STATE_V];
@@ -115,7 +115,7 @@ static int ode_rhs(void *ctx, double t, const double *y, double *ydot)
     return muscle_model_rhs(ctx, y, ydot);
 }
 
-static void ode_jacobian(void *ctx, double t, const double *y, pam_jac_add add, void *jac_ctx)
+static void ode_jacobian(void *ctx, double t, const double *y, ode_jac_add add, void *jac_ctx)
 {
     (void)t;
     muscle_model_jacobian(ctx, y, add, jac_ctx);
@@ -132,7 +132,7 @@ static void ode_nominals(void *ctx, const double *y0, double *nominal)
 }
 
 /* No law changes in time: the input p is held between communication points, and its
- * new values restart the solver through pam_solver_request_restart. */
+ * new values restart the solver through cvode_solver_request_restart. */
 static int ode_enter(void *ctx, double t)
 {
     (void)ctx, (void)t;
@@ -145,10 +145,10 @@ static double ode_next_event(void *ctx, double t)
     return INFINITY;
 }
 
-pam_ode muscle_model_ode(muscle_model *m)
+ode_system muscle_model_ode(muscle_model *m)
 {
-    /* pam_ode.h's fields in order: a dense Jacobian, no law to describe */
-    const pam_ode ode = {
+    /* ode_system.h's fields in order: a dense Jacobian, no law to describe */
+    const ode_system ode = {
         m,         MUSCLE_NSTATES, 0,    m->t0, ode_rhs, ode_jacobian, ode_nominals,
         ode_enter, ode_next_event, NULL,
     };

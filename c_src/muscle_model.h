@@ -1,7 +1,7 @@
 /* A FESTO DMSP-10 fluidic muscle lifting a hanging load (docs/muscle.md): the load's
  * position (the lift x = L_n*kappa, 0 at the muscle's full length) and velocity, driven
  * by the muscle's static force at the bladder pressure, gravity, viscous damping and
- * two end stops, as a system of ODEs for pam_solver. The bladder's volume change is
+ * two end stops, as a system of ODEs for cvode_solver. The bladder's volume change is
  * neglected, as the paper neglects it. Knows nothing of FMI or SUNDIALS. */
 #ifndef MUSCLE_MODEL_H
 #define MUSCLE_MODEL_H
@@ -9,7 +9,7 @@
 #include <stddef.h>
 
 #include "muscle_law.h"
-#include "pam_ode.h"
+#include "ode_system.h"
 
 /* The parameters and the input, each a row of muscle_variables.c's table. */
 typedef struct {
@@ -42,7 +42,7 @@ void muscle_model_init(muscle_model *m, const muscle_params *par, double t0, dou
 
 /* ydot = f(y): 0, or 1 if y is not a state of the muscle (the solver retries smaller). */
 int muscle_model_rhs(const muscle_model *m, const double *y, double *ydot);
-void muscle_model_jacobian(const muscle_model *m, const double *y, pam_jac_add add, void *ctx);
+void muscle_model_jacobian(const muscle_model *m, const double *y, ode_jac_add add, void *ctx);
 
 /* Outputs and locals at y, indexed by MUSCLE_OUT_*. */
 void muscle_model_outputs(const muscle_model *m, const double *y, double *out);
@@ -51,6 +51,6 @@ void muscle_model_outputs(const muscle_model *m, const double *y, double *out);
 int muscle_model_check_state(const muscle_model *m, const double *y, char *msg, size_t msg_len);
 
 /* The model as a system for the solver: its ctx is m, which must outlive it. */
-pam_ode muscle_model_ode(muscle_model *m);
+ode_system muscle_model_ode(muscle_model *m);
 
 #endif

@@ -45,16 +45,16 @@ const char *pam_guid(void) { return PAM_GUID; }
 
 size_t pam_config_size(void) { return sizeof(pam_config); }
 
-void pam_config_defaults(pam_config *config) { fmu_config_defaults(&PAM_UNIT, config); }
+void pam_config_defaults(pam_config *config) { fmu_table_defaults(&PAM_UNIT, config); }
 
 int pam_config_set(pam_config *config, int index, double value, char *msg, size_t msg_len)
 {
-    return fmu_config_set(&PAM_UNIT, config, index, value, msg, msg_len);
+    return fmu_table_set(&PAM_UNIT, config, index, value, msg, msg_len);
 }
 
 double pam_config_get(const pam_config *config, int index)
 {
-    return fmu_config_get(&PAM_UNIT, config, index);
+    return fmu_table_get(&PAM_UNIT, config, index);
 }
 
 int pam_config_check(const pam_config *config, char *msg, size_t msg_len)
@@ -63,13 +63,13 @@ int pam_config_check(const pam_config *config, char *msg, size_t msg_len)
         snprintf(msg, msg_len, "no configuration given");
         return -1;
     }
-    return fmu_config_check(&PAM_UNIT, config, msg, msg_len);
+    return fmu_table_check(&PAM_UNIT, config, msg, msg_len);
 }
 
 struct pam_run {
     pam_config config; /* the run's own copy: the model reads it in place */
     pam_model model;
-    pam_solver *solver;
+    cvode_solver *solver;
     char *msg; /* where the solver's first error goes during a call */
     size_t msg_len;
 };
@@ -78,7 +78,7 @@ struct pam_run {
 static void keep_first_error(void *env, int level, const char *text)
 {
     pam_run *run = (pam_run *)env;
-    if (level == PAM_LOG_ERROR && run->msg && run->msg_len && run->msg[0] == '\0')
+    if (level == CVODE_SOLVER_LOG_ERROR && run->msg && run->msg_len && run->msg[0] == '\0')
         snprintf(run->msg, run->msg_len, "%s", text);
 }
 
@@ -108,9 +108,9 @@ pam_run *pam_run_create(const pam_config *config, double rtol, double t0, char *
     run->msg = msg;
     run->msg_len = msg_len;
     double *y0 = pam_model_start(&run->model, &run->config.model, t0);
-    const pam_ode ode = pam_model_ode(&run->model);
+    const ode_system ode = pam_model_ode(&run->model);
     run->solver =
-        y0 ? pam_solver_create(&ode, y0, rtol, &run->config.solver, keep_first_error, run) : NULL;
+        y0 ? cvode_solver_create(&ode, y0, rtol, &run->config.solver, keep_first_error, run) : NULL;
     free(y0);
     run->msg = NULL;
     if (!run->solver) {
@@ -130,9 +130,9 @@ int pam_run_advance(pam_run *run, const double *t_out, int n_out, double *out, i
         snprintf(msg, msg_len, "pam_run_advance needs a run, output times and a buffer");
         return -1;
     }
-    double t = pam_solver_time(run->solver);
+    double t = cvode_solver_time(run->solver);
     for (int i = 0; i < n_out; ++i) {
-        if (!isfinite(t_out[i]) || t_out[i] < t - pam_time_tol(t)) {
+        if (!isfinite(t_out[i]) || t_out[i] < t - ode_time_tol(t)) {
             snprintf(msg, msg_len,
                      "t_out[%d] = %.17g is not accepted: the times must be finite, increasing, and "
                      "not before the run's time %.17g",
@@ -145,28 +145,28 @@ int pam_run_advance(pam_run *run, const double *t_out, int n_out, double *out, i
     run->msg_len = msg_len;
     int status = 0;
     for (int i = 0; i < n_out; ++i) {
-        if (pam_solver_advance(run->solver, t_out[i])) {
+        if (cvode_solver_advance(run->solver, t_out[i])) {
             if (msg && msg_len && msg[0] == '\0')
                 snprintf(msg, msg_len, "the solver failed at t = %.17g",
-                         pam_solver_time(run->solver));
+                         cvode_solver_time(run->solver));
             status = -1;
             break;
         }
-        pam_model_outputs(&run->model, pam_solver_time(run->solver), pam_solver_state(run->solver),
-                          out + (size_t)i * PAM_NOUT);
+        pam_model_outputs(&run->model, cvode_solver_time(run->solver),
+                          cvode_solver_state(run->solver), out + (size_t)i * PAM_NOUT);
         if (n_done) *n_done = i + 1;
     }
     run->msg = NULL;
     return status;
 }
 
-double pam_run_time(const pam_run *run) { return run ? pam_solver_time(run->solver) : NAN; }
+double pam_run_time(const pam_run *run) { return run ? cvode_solver_time(run->solver) : NAN; }
 
 int pam_run_state(const pam_run *run, double *y, double *area)
 {
     if (!run || !y) return -1;
-    const double t = pam_solver_time(run->solver);
-    const double *x = pam_solver_state(run->solver);
+    const double t = cvode_solver_time(run->solver);
+    const double *x = cvode_solver_state(run->solver);
     for (int i = 0; i < run->model.nstates; ++i) y[i] = x[i];
     if (area) *area = pam_pwm_area(&run->model.pwm, &run->config.model, t);
     return 0;
@@ -180,7 +180,7 @@ int pam_run_set_state(pam_run *run, double t, const double *y, double area, char
         snprintf(msg, msg_len, "pam_run_set_state needs a run and a state");
         return -1;
     }
-    if (!isfinite(t) || t < run->model.t0 - pam_time_tol(run->model.t0)) {
+    if (!isfinite(t) || t < run->model.t0 - ode_time_tol(run->model.t0)) {
         snprintf(
             msg, msg_len,
             "t = %.17g is not accepted: it must be finite and not before the run's start %.17g", t,
@@ -200,7 +200,7 @@ int pam_run_set_state(pam_run *run, double t, const double *y, double area, char
     pam_pwm *w = &run->model.pwm;
     /* the period containing t, as an FMU state would hold it; the next interval latches
      * and decides the law from there */
-    const double j = floor((t - w->t0) * run->config.model.n + pam_time_tol(t));
+    const double j = floor((t - w->t0) * run->config.model.n + ode_time_tol(t));
     w->period = run->config.model.waveform == PAM_WAVE_SQUARE ? (long long)fmax(j, 0.0) : 0;
     w->area_at =
         run->config.model.t_open > 0.0 || run->config.model.t_close > 0.0 ? area : w->area_at;
@@ -208,7 +208,7 @@ int pam_run_set_state(pam_run *run, double t, const double *y, double area, char
     w->area_rate = 0.0;
     run->msg = msg;
     run->msg_len = msg_len;
-    const int status = pam_solver_restore(run->solver, t, y);
+    const int status = cvode_solver_restore(run->solver, t, y);
     run->msg = NULL;
     return status;
 }
@@ -216,8 +216,8 @@ int pam_run_set_state(pam_run *run, double t, const double *y, double area, char
 void pam_run_stats(const pam_run *run, pam_stats *stats)
 {
     if (!run || !stats) return;
-    pam_solver_stats st;
-    pam_solver_stats_get(run->solver, &st);
+    cvode_solver_stats st;
+    cvode_solver_stats_get(run->solver, &st);
     const pam_stats copy = {st.steps,     st.rhs_evals, st.err_test_fails, st.nonlin_conv_fails,
                             st.jac_evals, st.restarts};
     *stats = copy;
@@ -226,14 +226,14 @@ void pam_run_stats(const pam_run *run, pam_stats *stats)
 int pam_run_profile(const pam_run *run, double *pipeline, double *bladder)
 {
     if (!run || !pipeline || !bladder) return -1;
-    pam_model_profile(&run->model, pam_solver_state(run->solver), pipeline, bladder);
+    pam_model_profile(&run->model, cvode_solver_state(run->solver), pipeline, bladder);
     return 0;
 }
 
 void pam_run_free(pam_run *run)
 {
     if (!run) return;
-    pam_solver_free(run->solver);
+    cvode_solver_free(run->solver);
     free(run);
 }
 
@@ -267,7 +267,7 @@ static int replay_valve(pam_model *m, double t, char *msg, size_t msg_len)
                  t);
         return -1;
     }
-    const double tol = pam_time_tol(t);
+    const double tol = ode_time_tol(t);
     for (double te = pam_model_next_event(m, m->t0); te < t - tol; te = pam_model_next_event(m, te))
         pam_model_enter_interval(m, te);
     return 0;

@@ -3,14 +3,14 @@
 #ifndef PAM_CONFIG_H
 #define PAM_CONFIG_H
 
+#include "cvode_solver.h"
 #include "fmu_unit.h"
 #include "pam_model.h"
 #include "pam_params.h"
-#include "pam_solver.h"
 
 typedef struct pam_config {
     pam_params model;
-    pam_solver_settings solver;
+    cvode_solver_settings solver;
 } pam_config;
 
 /* The table of settable variables (name, reference, kind, start, bounds), the names
@@ -23,7 +23,7 @@ extern const char PAM_GUID[];
 /* pam.fmu's unit: the model and its solver (pam_unit.c). */
 extern const fmu_unit_class PAM_UNIT;
 /* A running unit's model and state vector, read by pam3.fmu's arrays and events
- * (pam3_unit.c), which FMI 2.0 has no place for. */
+ * (pam_fmi3_binding.c), which FMI 2.0 has no place for. */
 const pam_model *pam_unit_model(const void *unit);
 const double *pam_unit_state(const void *unit);
 

@@ -40,7 +40,7 @@ static inline void pam_grad_axpy(pam_grad *g, double a, const pam_grad *x)
 }
 
 /* Adds g as row `row` of the Jacobian. */
-static inline void pam_grad_emit(const pam_grad *g, int row, pam_jac_add add, void *ctx)
+static inline void pam_grad_emit(const pam_grad *g, int row, ode_jac_add add, void *ctx)
 {
     for (int i = 0; i < g->n; ++i) add(ctx, row, g->col[i], g->val[i]);
 }

@@ -5,7 +5,7 @@
 const pam_layout *pam_layout_for(const pam_params *par)
 {
     if (par->N_L > 1 || par->N_0 > 1) return &PAM_LAYOUT_LINES;
-    return par->model == PAM_MODEL_LUMPED ? &PAM_LAYOUT_CELL2 : &PAM_LAYOUT_CELL1;
+    return par->model == PAM_MODEL_LUMPED ? &PAM_LAYOUT_MODEL2 : &PAM_LAYOUT_MODEL1;
 }
 
 int pam_layout_physical(const double *y, int n, const int *positive, int npositive)

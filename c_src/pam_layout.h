@@ -1,12 +1,12 @@
-/* One state layout of the model: the paper's one-cell Model 1 (pam_cell1.c), its
- * Model 2 (pam_cell2.c), and lines of N segments (pam_lines.c). Each knows its state
+/* One state layout of the model: the paper's one-cell Model 1 (pam_model1.c), its
+ * Model 2 (pam_model2.c), and lines of N segments (pam_lines.c). Each knows its state
  * vector and equations; the valve and the start-up rule reach it as a pam_drive, so
  * that no layout calls back into the model that dispatches to it. */
 #ifndef PAM_LAYOUT_H
 #define PAM_LAYOUT_H
 
+#include "ode_system.h"
 #include "pam_geometry.h"
-#include "pam_ode.h"
 #include "pam_params.h"
 
 /* The boundary conditions of one instant, from pam_model: the valve outlet pressure
@@ -18,7 +18,7 @@ typedef struct {
     int p22_frozen, p2_frozen;
 } pam_drive;
 
-/* Computed variables, in the order of vr.h's block of outputs and locals. */
+/* Computed variables, in the order of pam_vr.h's block of outputs and locals. */
 enum {
     PAM_OUT_P2,
     PAM_OUT_F2,
@@ -56,14 +56,14 @@ typedef struct pam_layout {
     /* ydot = f(y): 0, or 1 if y is not physical (a recoverable failure: the solver
      * retries with a smaller step) */
     int (*rhs)(pam_system s, const pam_drive *d, const double *y, double *ydot);
-    void (*jacobian)(pam_system s, const pam_drive *d, const double *y, pam_jac_add add, void *ctx);
+    void (*jacobian)(pam_system s, const pam_drive *d, const double *y, ode_jac_add add, void *ctx);
     /* every PAM_OUT_* but pS and F2, which pam_model adds */
     void (*outputs)(pam_system s, const pam_drive *d, const double *y, double *out);
     /* node pressures: pipeline N_L + 1 values, bladder N_0 + 1 (a lumped bladder: 1) */
     void (*profile)(pam_system s, const double *y, double *pipeline, double *bladder);
 } pam_layout;
 
-extern const pam_layout PAM_LAYOUT_CELL1, PAM_LAYOUT_CELL2, PAM_LAYOUT_LINES;
+extern const pam_layout PAM_LAYOUT_MODEL1, PAM_LAYOUT_MODEL2, PAM_LAYOUT_LINES;
 
 /* The layout the parameters call for: lines when N_L or N_0 exceeds 1, else the
  * paper's one-cell Model 1 or Model 2. */

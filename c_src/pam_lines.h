@@ -151,7 +151,7 @@ typedef struct {
 void pam_lines_flows(pam_system s, const pam_drive *d, double p_in, double p_end, double p_bl,
                      pam_line_flows *f);
 
-void pam_lines_jacobian(pam_system s, const pam_drive *d, const double *y, pam_jac_add add,
+void pam_lines_jacobian(pam_system s, const pam_drive *d, const double *y, ode_jac_add add,
                         void *ctx);
 
 #endif

@@ -86,7 +86,7 @@ static double qdot_grad(pam_system s, const orifices *o, const pam_line *g, cons
 
 /* The heat rows of node j: pam_node_heat's formulas, differentiated. */
 static void heat_rows(pam_system s, const pam_line *g, const double *y, int j, double q_dot,
-                      const pam_grad *gq, pam_jac_add add, void *ctx)
+                      const pam_grad *gq, ode_jac_add add, void *ctx)
 {
     const pam_kernel *K = PAM_HEAT_KERNEL;
     const pam_node_memory m = pam_node_memory_at(s, g, y, j);
@@ -135,7 +135,7 @@ static void heat_rows(pam_system s, const pam_line *g, const double *y, int j, d
 }
 
 static void line_rows(pam_system s, const orifices *o, const pam_line *g, const double *y,
-                      pam_jac_add add, void *ctx)
+                      ode_jac_add add, void *ctx)
 {
     for (int i = 1; i <= g->N; ++i) {
         pam_segment seg;
@@ -162,7 +162,7 @@ static void line_rows(pam_system s, const orifices *o, const pam_line *g, const 
     }
 }
 
-void pam_lines_jacobian(pam_system s, const pam_drive *d, const double *y, pam_jac_add add,
+void pam_lines_jacobian(pam_system s, const pam_drive *d, const double *y, ode_jac_add add,
                         void *ctx)
 {
     pam_line pipe, bl;

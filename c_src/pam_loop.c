@@ -15,9 +15,9 @@
 
 #include "controller_config.h"
 #include "muscle_config.h"
+#include "ode_system.h"
 #include "pam_api.h"
 #include "pam_config.h"
-#include "pam_ode.h"
 
 enum { PASS_DUTY, PASS_P, PASS_X, NPASS }; /* the values passed: into pam, muscle, controller */
 /* the state: the step index, the passed values, then each unit's primary data */
@@ -114,7 +114,7 @@ static int configure(pam_loop *loop, int count, const int *units, const int *row
     for (int u = 0; u < PAM_LOOP_UNITS; ++u) {
         loop->config[u] = calloc(1, CLASSES[u]->config_size);
         if (!loop->config[u]) return fail(msg, msg_len, "out of memory");
-        fmu_config_defaults(CLASSES[u], loop->config[u]);
+        fmu_table_defaults(CLASSES[u], loop->config[u]);
     }
     char why[200];
     for (int i = 0; i < count; ++i) {
@@ -125,11 +125,11 @@ static int configure(pam_loop *loop, int count, const int *units, const int *row
         if (rows[i] < 0 || rows[i] >= CLASSES[u]->nvars)
             return fail(msg, msg_len, "value %d: row %d is not a variable of unit %d", i, rows[i],
                         u);
-        if (fmu_config_set(CLASSES[u], loop->config[u], rows[i], values[i], why, sizeof why))
+        if (fmu_table_set(CLASSES[u], loop->config[u], rows[i], values[i], why, sizeof why))
             return fail(msg, msg_len, "unit %d: %s", u, why);
     }
     for (int u = 0; u < PAM_LOOP_UNITS; ++u)
-        if (fmu_config_check(CLASSES[u], loop->config[u], why, sizeof why))
+        if (fmu_table_check(CLASSES[u], loop->config[u], why, sizeof why))
             return fail(msg, msg_len, "unit %d: %s", u, why);
     return 0;
 }
@@ -146,9 +146,9 @@ pam_loop *pam_loop_create(int count, const int *units, const int *rows, const do
         return NULL;
     }
     /* a step within the units' drift allowance would be taken as no step at all */
-    if (!(isfinite(step) && step > pam_time_tol(0.0))) {
+    if (!(isfinite(step) && step > ode_time_tol(0.0))) {
         fail(msg, msg_len, "step = %g is not accepted: it must be finite and > %g s", step,
-             pam_time_tol(0.0));
+             ode_time_tol(0.0));
         return NULL;
     }
     if (!(rtol > 0.0 && rtol < 1.0)) {
@@ -206,8 +206,8 @@ static int set_inputs(pam_loop *loop, char *msg, size_t msg_len)
     char why[200];
     for (int i = 0; i < NPASS; ++i) {
         const int u = LINKS[i].into, row = loop->input_row[i];
-        const double before = fmu_config_get(CLASSES[u], loop->config[u], row);
-        if (fmu_config_set(CLASSES[u], loop->config[u], row, loop->passed[i], why, sizeof why))
+        const double before = fmu_table_get(CLASSES[u], loop->config[u], row);
+        if (fmu_table_set(CLASSES[u], loop->config[u], row, loop->passed[i], why, sizeof why))
             return fail(msg, msg_len, "t = %.17g: unit %d refuses its input: %s",
                         (double)loop->k * loop->step, u, why);
         if (before != loop->passed[i]) CLASSES[u]->input_changed(loop->unit[u], row);
@@ -238,7 +238,7 @@ int pam_loop_advance(pam_loop *loop, long steps, double *rows, long *n_done, cha
             loop->error[0] = '\0';
             const int refused = CLASSES[u]->advance(loop->unit[u], t_end);
             const double reached = CLASSES[u]->time(loop->unit[u]);
-            if (refused || !(fabs(reached - t_end) <= pam_time_tol(t_end))) {
+            if (refused || !(fabs(reached - t_end) <= ode_time_tol(t_end))) {
                 loop->failed = u > 0 || reached != (double)loop->k * loop->step;
                 return fail(msg, msg_len,
                             "unit %d failed in the step to t = %.17g (it is at %.17g): %s", u,
@@ -291,7 +291,7 @@ int pam_loop_restore(pam_loop *loop, const double *state, char *msg, size_t msg_
     const double t = k * loop->step;
     for (int u = 0; u < PAM_LOOP_UNITS; ++u) {
         const double t_unit = state[loop->state_at[u]];
-        if (!(fabs(t_unit - t) <= pam_time_tol(t)))
+        if (!(fabs(t_unit - t) <= ode_time_tol(t)))
             return fail(msg, msg_len, "unit %d is at t = %.17g, its step index %.17g at %.17g", u,
                         t_unit, k, t);
     }

@@ -37,7 +37,7 @@ double *pam_model_start(pam_model *m, const pam_params *par, double t0)
  * lines resolve the wave travel themselves. */
 static void startup_rule(const pam_model *m, double t, int *p22_frozen, int *p2_frozen)
 {
-    const double tol = pam_time_tol(t);
+    const double tol = ode_time_tol(t);
     const int rule = m->layout->startup_rule;
     *p22_frozen = rule && t < m->t_front_L - tol;
     *p2_frozen = rule && m->par->model != PAM_MODEL_LUMPED && t < m->t_front_L0 - tol;
@@ -65,7 +65,7 @@ static double earliest_after(double t, double tol, double best, double candidate
 
 double pam_model_next_event(const pam_model *m, double t)
 {
-    const double tol = pam_time_tol(t);
+    const double tol = ode_time_tol(t);
     double next = pam_pwm_next_edge(&m->pwm, m->par, t);
     if (m->layout->startup_rule) {
         next = earliest_after(t, tol, next, m->t_front_L);
@@ -87,7 +87,7 @@ int pam_model_rhs(const pam_model *m, double t, const double *y, double *ydot)
     return m->layout->rhs(system_of(m), &d, y, ydot);
 }
 
-void pam_model_jacobian(const pam_model *m, double t, const double *y, pam_jac_add add, void *ctx)
+void pam_model_jacobian(const pam_model *m, double t, const double *y, ode_jac_add add, void *ctx)
 {
     const pam_drive d = drive_at(m, t);
     m->layout->jacobian(system_of(m), &d, y, add, ctx);
@@ -120,7 +120,7 @@ static int ode_rhs(void *ctx, double t, const double *y, double *ydot)
     return pam_model_rhs(ctx, t, y, ydot);
 }
 
-static void ode_jacobian(void *ctx, double t, const double *y, pam_jac_add add, void *jac_ctx)
+static void ode_jacobian(void *ctx, double t, const double *y, ode_jac_add add, void *jac_ctx)
 {
     pam_model_jacobian(ctx, t, y, add, jac_ctx);
 }
@@ -141,17 +141,17 @@ static void ode_describe(void *ctx, char *text, size_t len)
              m->p22_frozen ? "frozen" : "live", m->p2_frozen ? "frozen" : "live");
 }
 
-pam_ode pam_model_ode(pam_model *m)
+ode_system pam_model_ode(pam_model *m)
 {
-    const pam_ode ode = {m,
-                         m->nstates,
-                         m->layout->bandwidth(m->par),
-                         m->t0,
-                         ode_rhs,
-                         ode_jacobian,
-                         ode_nominals,
-                         ode_enter,
-                         ode_next_event,
-                         ode_describe};
+    const ode_system ode = {m,
+                            m->nstates,
+                            m->layout->bandwidth(m->par),
+                            m->t0,
+                            ode_rhs,
+                            ode_jacobian,
+                            ode_nominals,
+                            ode_enter,
+                            ode_next_event,
+                            ode_describe};
     return ode;
 }

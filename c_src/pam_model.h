@@ -48,11 +48,11 @@ double pam_model_next_event(const pam_model *m, double t);
 
 /* ydot = f(t, y): 0, or 1 if y is not physical. */
 int pam_model_rhs(const pam_model *m, double t, const double *y, double *ydot);
-void pam_model_jacobian(const pam_model *m, double t, const double *y, pam_jac_add add, void *ctx);
+void pam_model_jacobian(const pam_model *m, double t, const double *y, ode_jac_add add, void *ctx);
 void pam_model_nominals(const pam_model *m, const double *y0, double *nominal);
 
 /* The model as a system for the solver: its ctx is m, which must outlive it. */
-pam_ode pam_model_ode(pam_model *m);
+ode_system pam_model_ode(pam_model *m);
 
 /* Outputs and locals at (t, y), indexed by PAM_OUT_*. At a discontinuity they follow
  * the law that starts there. */

@@ -47,7 +47,7 @@ double pam_pipeline_rhs(pam_system s, const pam_drive *d, const double *y, pam_p
 }
 
 void pam_pipeline_jacobian(pam_system s, const pam_drive *d, const double *y, pam_pipe_index x,
-                           pam_jac_add add, void *ctx, double *G1_dp22, double *G1_dinlet)
+                           ode_jac_add add, void *ctx, double *G1_dp22, double *G1_dinlet)
 {
     const double a = s.geo->cap * 2.0 * s.geo->RT / s.geo->VL;
     double S_b;

@@ -30,6 +30,6 @@ double pam_pipeline_rhs(pam_system s, const pam_drive *d, const double *y, pam_p
 
 /* The same rows of the Jacobian, and dG_1/dp22, dG_1/dinlet for the bladder's rows. */
 void pam_pipeline_jacobian(pam_system s, const pam_drive *d, const double *y, pam_pipe_index x,
-                           pam_jac_add add, void *ctx, double *G1_dp22, double *G1_dinlet);
+                           ode_jac_add add, void *ctx, double *G1_dp22, double *G1_dinlet);
 
 #endif

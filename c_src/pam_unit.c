@@ -6,21 +6,21 @@
 #include <string.h>
 
 #include "pam_config.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 typedef char outputs_fit[PAM_NOUT <= FMU_MAX_OUTPUTS ? 1 : -1];
 
 /* The solver's message levels are the glue's. */
-typedef char log_levels_agree[((int)PAM_LOG_ERROR == (int)FMU_LOG_ERROR &&
-                               (int)PAM_LOG_WARNING == (int)FMU_LOG_WARNING &&
-                               (int)PAM_LOG_EVENT == (int)FMU_LOG_EVENT)
+typedef char log_levels_agree[((int)CVODE_SOLVER_LOG_ERROR == (int)FMU_LOG_ERROR &&
+                               (int)CVODE_SOLVER_LOG_WARNING == (int)FMU_LOG_WARNING &&
+                               (int)CVODE_SOLVER_LOG_EVENT == (int)FMU_LOG_EVENT)
                                   ? 1
                                   : -1];
 
 typedef struct {
     const pam_config *cfg;
     pam_model model;
-    pam_solver *solver;
+    cvode_solver *solver;
 } pam_unit;
 
 /* A state's primary data: the solver's time, the PWM's period and latched duty, the
@@ -32,7 +32,7 @@ static int check(const void *config, char *msg, size_t msg_len)
 {
     const pam_config *cfg = config;
     if (pam_params_check(&cfg->model, msg, msg_len)) return -1;
-    return pam_solver_check(&cfg->solver, msg, msg_len);
+    return cvode_solver_check(&cfg->solver, msg, msg_len);
 }
 
 static void *create(const void *config, double t0, double rtol, fmu_log log, void *env)
@@ -45,8 +45,8 @@ static void *create(const void *config, double t0, double rtol, fmu_log log, voi
         return NULL;
     }
     u->cfg = config;
-    const pam_ode ode = pam_model_ode(&u->model);
-    u->solver = pam_solver_create(&ode, y0, rtol, &u->cfg->solver, log, env);
+    const ode_system ode = pam_model_ode(&u->model);
+    u->solver = cvode_solver_create(&ode, y0, rtol, &u->cfg->solver, log, env);
     free(y0);
     if (!u->solver) {
         free(u);
@@ -59,24 +59,24 @@ static void destroy(void *unit)
 {
     pam_unit *u = unit;
     if (!u) return;
-    pam_solver_free(u->solver);
+    cvode_solver_free(u->solver);
     free(u);
 }
 
 static int advance(void *unit, double t_end)
 {
-    return pam_solver_advance(((pam_unit *)unit)->solver, t_end);
+    return cvode_solver_advance(((pam_unit *)unit)->solver, t_end);
 }
 
 static double time_of(const void *unit)
 {
-    return pam_solver_time(((const pam_unit *)unit)->solver);
+    return cvode_solver_time(((const pam_unit *)unit)->solver);
 }
 
 static void read_outputs(const void *unit, double *out)
 {
     const pam_unit *u = unit;
-    pam_model_outputs(&u->model, pam_solver_time(u->solver), pam_solver_state(u->solver), out);
+    pam_model_outputs(&u->model, cvode_solver_time(u->solver), cvode_solver_state(u->solver), out);
 }
 
 static void start_outputs(const void *config, double t0, double *out)
@@ -98,7 +98,7 @@ static void input_changed(void *unit, int var)
     /* the model reads the new value in place; the solver restarts only if the law of
      * the interval in progress changed */
     if (pam_model_input_acts_now(&u->model, PAM_VARIABLES[var].vr == VR_DUTY))
-        pam_solver_request_restart(u->solver);
+        cvode_solver_request_restart(u->solver);
 }
 
 static int state_size(const void *config)
@@ -109,18 +109,19 @@ static int state_size(const void *config)
 static void save(const void *unit, double *state)
 {
     const pam_unit *u = unit;
-    state[STATE_T] = pam_solver_time(u->solver);
+    state[STATE_T] = cvode_solver_time(u->solver);
     state[STATE_PERIOD] = (double)u->model.pwm.period;
     state[STATE_DUTY] = u->model.pwm.duty_latched;
     state[STATE_AREA] = pam_pwm_area(&u->model.pwm, u->model.par, state[STATE_T]);
-    memcpy(state + STATE_Y, pam_solver_state(u->solver), (size_t)u->model.nstates * sizeof *state);
+    memcpy(state + STATE_Y, cvode_solver_state(u->solver),
+           (size_t)u->model.nstates * sizeof *state);
 }
 
 static int restore(void *unit, const double *state, char *msg, size_t msg_len)
 {
     pam_unit *u = unit;
     const double t = state[STATE_T], period = state[STATE_PERIOD];
-    if (!isfinite(t) || !(t >= u->model.t0 - pam_time_tol(u->model.t0))) {
+    if (!isfinite(t) || !(t >= u->model.t0 - ode_time_tol(u->model.t0))) {
         snprintf(msg, msg_len, "its time %.17g is not finite or before the start %.17g", t,
                  u->model.t0);
         return -1;
@@ -144,7 +145,7 @@ static int restore(void *unit, const double *state, char *msg, size_t msg_len)
     pwm.area_rate = 0.0;
     if (pam_pwm_check(&pwm, u->model.par, t, msg, msg_len)) return -1;
     u->model.pwm = pwm;
-    if (pam_solver_restore(u->solver, t, state + STATE_Y)) {
+    if (cvode_solver_restore(u->solver, t, state + STATE_Y)) {
         snprintf(msg, msg_len, "the solver could not be restarted at t = %.17g", t);
         return -1;
     }
@@ -153,8 +154,8 @@ static int restore(void *unit, const double *state, char *msg, size_t msg_len)
 
 static void describe(const void *unit, char *text, size_t len)
 {
-    pam_solver_stats st;
-    pam_solver_stats_get(((const pam_unit *)unit)->solver, &st);
+    cvode_solver_stats st;
+    cvode_solver_stats_get(((const pam_unit *)unit)->solver, &st);
     snprintf(text, len, "%ld steps, %ld rhs evaluations, %ld error-test failures, %ld restarts",
              st.steps, st.rhs_evals, st.err_test_fails, st.restarts);
 }
@@ -163,7 +164,7 @@ const pam_model *pam_unit_model(const void *unit) { return &((const pam_unit *)u
 
 const double *pam_unit_state(const void *unit)
 {
-    return pam_solver_state(((const pam_unit *)unit)->solver);
+    return cvode_solver_state(((const pam_unit *)unit)->solver);
 }
 
 const fmu_unit_class PAM_UNIT = {PAM_GUID,

@@ -41,7 +41,7 @@ double pam_pwm_area(const pam_pwm *w, const pam_params *p, double t)
 {
     if (p->waveform != PAM_WAVE_SQUARE) return 1.0;
     /* at the ramp's end (within the drift allowance) the passage is fully there */
-    if (w->area_rate != 0.0 && t >= ramp_end(w) - pam_time_tol(t)) return w->area_rate > 0.0;
+    if (w->area_rate != 0.0 && t >= ramp_end(w) - ode_time_tol(t)) return w->area_rate > 0.0;
     const double a = w->area_at + w->area_rate * (t - w->area_t);
     return fmin(1.0, fmax(0.0, a));
 }
@@ -67,7 +67,7 @@ int pam_pwm_enter(pam_pwm *w, const pam_params *p, double t)
     const int before = w->open;
     const double rate_before = w->area_rate;
     if (p->waveform == PAM_WAVE_SQUARE) {
-        const double tol = pam_time_tol(t);
+        const double tol = ode_time_tol(t);
         /* clamped: a long long holds the index of any period a simulation can reach, and a
          * conversion out of range would be undefined */
         long long j = (long long)fmax(-PERIOD_LIMIT, fmin(PERIOD_LIMIT, floor((t - w->t0) * p->n)));
@@ -91,7 +91,7 @@ double pam_pwm_next_edge(const pam_pwm *w, const pam_params *p, double t)
 {
     double next = INFINITY;
     if (p->waveform != PAM_WAVE_SQUARE) return next;
-    const double tol = pam_time_tol(t);
+    const double tol = ode_time_tol(t);
     next = earliest_after(t, tol, next, period_start(w, p, w->period + 1));
     if (w->duty_latched > 0.0 && w->duty_latched < 1.0)
         next = earliest_after(t, tol, next, falling_edge(w, p));
@@ -127,7 +127,7 @@ int pam_pwm_check(const pam_pwm *w, const pam_params *p, double t, char *msg, si
     }
     /* the period in progress at t, or the one that ends there (entered at the next
      * interval), and nothing else */
-    const double tol = pam_time_tol(t);
+    const double tol = ode_time_tol(t);
     if (!(period_start(w, p, w->period) <= t + tol &&
           t <= period_start(w, p, w->period + 1) + tol)) {
         snprintf(msg, msg_len, "PWM period %lld does not contain t = %.17g", w->period, t);

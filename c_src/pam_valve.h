@@ -4,7 +4,7 @@
 #ifndef PAM_VALVE_H
 #define PAM_VALVE_H
 
-#include "pam_ode.h"
+#include "ode_system.h"
 #include "pam_params.h"
 
 /* Where the PWM stands. period, duty_latched and the opening at the current time are

@@ -5,7 +5,7 @@
 #include <stddef.h>
 
 #include "pam_config.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 const char PAM_GUID[] = "{5b0d3c52-8f1e-4a57-9e2c-7d4a1f6b3e90}";
 

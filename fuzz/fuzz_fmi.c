@@ -14,7 +14,7 @@
 #include "fmi2Functions.h"
 #include "fuzz_common.h"
 #include "pam_config.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 enum { NINST = 2, NSTATES = 3, MAXV = 4, MAX_OPS = 96 };
 

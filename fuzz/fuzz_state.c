@@ -11,7 +11,7 @@
 #include "fmi2Functions.h"
 #include "fuzz_common.h"
 #include "pam_config.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 /* one step after a restore: a forged yet valid configuration may be as stiff as the
  * FMU allows, and each step may then use its whole work budget of a few seconds */

@@ -39,7 +39,7 @@ REF_KEY = "reference.py"
 # the equations the table must map, at least
 REQUIRED = {2, 4, 5, 12, 13, 18, *range(20, 33)}
 # the C files whose ydot rows are one-cell states, and the sections of their models
-STATE_FILES = {"pam_pipeline.c": ("5", "6"), "pam_cell1.c": ("5",), "pam_cell2.c": ("6",)}
+STATE_FILES = {"pam_pipeline.c": ("5", "6"), "pam_model1.c": ("5",), "pam_model2.c": ("6",)}
 
 _WS = r"[\s*#]*"  # blanks, and the '*' or '#' that start a continued comment line
 _NUM = r"(?:\(\d+\)|\d+)"
@@ -364,8 +364,8 @@ def append(path: Path, new: str) -> None:
     (lambda r: append(r / C_DIR / "pam_valve.h", "/* the sine of eq. 29 */\n"), "pam_valve"),
     (lambda r: append(r / REF, "# the pipeline mass of eq. 17\n"), "reference.py"),
     # a number the file implements, on the wrong rate
-    (lambda r: replace_once(r / C_DIR / "pam_cell1.c", "/* eq. 24 */", "/* eq. 25 */"),
-     "pam_cell1.c"),
+    (lambda r: replace_once(r / C_DIR / "pam_model1.c", "/* eq. 24 */", "/* eq. 25 */"),
+     "pam_model1.c"),
     # a wrong cell of the table
     (lambda r: replace_once(r / DOC, "| `pam_valve.c`: `pam_valve_pressure` |",
                             "| `pam_model.c`: `pam_valve_pressure` |"), "pam_model.c"),

@@ -34,9 +34,9 @@
       <File name="fmi2_state.c"/>
       <File name="fmi2_status.c"/>
       <File name="fmi2_values.c"/>
-      <File name="fmu_config.c"/>
       <File name="fmu_glue.c"/>
       <File name="fmu_state.c"/>
+      <File name="fmu_table.c"/>
     </SourceFiles>
   </CoSimulation>
 

@@ -24,21 +24,21 @@
     canSerializeFMUstate="true"
     providesDirectionalDerivative="false">
     <SourceFiles>
+      <File name="cvode_solver.c"/>
       <File name="fmi2_glue.c"/>
       <File name="fmi2_log.c"/>
       <File name="fmi2_rules.c"/>
       <File name="fmi2_state.c"/>
       <File name="fmi2_status.c"/>
       <File name="fmi2_values.c"/>
-      <File name="fmu_config.c"/>
       <File name="fmu_glue.c"/>
       <File name="fmu_state.c"/>
+      <File name="fmu_table.c"/>
       <File name="muscle_fmu.c"/>
       <File name="muscle_law.c"/>
       <File name="muscle_model.c"/>
       <File name="muscle_unit.c"/>
       <File name="muscle_variables.c"/>
-      <File name="pam_solver.c"/>
       <!-- CVODE 6.4.1 from Debian's source package, the files the binary links -->
       <File name="sundials_src/cvode.c"/>
       <File name="sundials_src/cvode_io.c"/>

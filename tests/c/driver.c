@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "host.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 enum { NTHREADS = 8, THREAD_STEPS = 400 };
 

@@ -16,7 +16,7 @@
 #include "muscle_config.h"
 #include "muscle_vr.h"
 #include "pam_config.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 typedef struct {
     const char *name, *guid;

@@ -11,8 +11,8 @@
 #include <string.h>
 
 #include "host.h"
+#include "pam_vr.h"
 #include "state_layout.h"
-#include "vr.h"
 
 typedef struct {
     unsigned char *bytes;

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "vr.h"
+#include "pam_vr.h"
 
 int failures = 0;
 

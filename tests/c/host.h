@@ -6,7 +6,7 @@
 #include <stddef.h>
 
 #include "fmi2FunctionTypes.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 typedef struct {
     void *handle;
@@ -51,7 +51,7 @@ typedef struct {
     int nsteps;
 } run_plan;
 
-/* The computed variables read after every step: all of vr.h's computed block. */
+/* The computed variables read after every step: all of pam_vr.h's computed block. */
 enum { NOUT = VR_LAST_COMPUTED - VR_FIRST_COMPUTED + 1 };
 
 extern int failures;

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #include "host.h"
-#include "vr.h"
+#include "pam_vr.h"
 
 enum { BEFORE = 100, AFTER = 50 };
 

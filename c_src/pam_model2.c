@@ -51,7 +51,7 @@ static int rhs(pam_system s, const pam_drive *d, const double *y, double *ydot)
     return 0;
 }
 
-static void jacobian(pam_system s, const pam_drive *d, const double *y, pam_jac_add add, void *ctx)
+static void jacobian(pam_system s, const pam_drive *d, const double *y, ode_jac_add add, void *ctx)
 {
     double G1_a, G1_b;
     pam_pipeline_jacobian(s, d, y, PIPE, add, ctx, &G1_a, &G1_b);
@@ -84,13 +84,13 @@ static void profile(pam_system s, const double *y, double *pipeline, double *bla
     pipeline[0] = y[P12], pipeline[1] = y[P22], bladder[0] = y[P];
 }
 
-const pam_layout PAM_LAYOUT_CELL2 = {"Model 2, one-cell pipeline and lumped bladder",
-                                     dense,
-                                     1,
-                                     nstates,
-                                     initial_state,
-                                     nominals,
-                                     rhs,
-                                     jacobian,
-                                     outputs,
-                                     profile};
+const pam_layout PAM_LAYOUT_MODEL2 = {"Model 2, one-cell pipeline and lumped bladder",
+                                      dense,
+                                      1,
+                                      nstates,
+                                      initial_state,
+                                      nominals,
+                                      rhs,
+                                      jacobian,
+                                      outputs,
+                                      profile};

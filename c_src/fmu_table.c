@@ -9,7 +9,7 @@ static void *field(const fmu_unit_class *cls, void *config, int row)
     return (char *)config + cls->vars[row].offset;
 }
 
-void fmu_config_defaults(const fmu_unit_class *cls, void *config)
+void fmu_table_defaults(const fmu_unit_class *cls, void *config)
 {
     for (int i = 0; i < cls->nvars; ++i) {
         if (cls->vars[i].kind == FMU_REAL)
@@ -19,7 +19,7 @@ void fmu_config_defaults(const fmu_unit_class *cls, void *config)
     }
 }
 
-double fmu_config_get(const fmu_unit_class *cls, const void *config, int row)
+double fmu_table_get(const fmu_unit_class *cls, const void *config, int row)
 {
     if (row < 0 || row >= cls->nvars) return NAN;
     const char *p = (const char *)config + cls->vars[row].offset;
@@ -51,8 +51,8 @@ static int refuse(const fmu_var *v, double value, char *msg, size_t msg_len)
     return -1;
 }
 
-int fmu_config_set(const fmu_unit_class *cls, void *config, int row, double value, char *msg,
-                   size_t msg_len)
+int fmu_table_set(const fmu_unit_class *cls, void *config, int row, double value, char *msg,
+                  size_t msg_len)
 {
     if (row < 0 || row >= cls->nvars) {
         snprintf(msg, msg_len, "no variable has index %d", row);
@@ -66,14 +66,14 @@ int fmu_config_set(const fmu_unit_class *cls, void *config, int row, double valu
     return 0;
 }
 
-int fmu_config_check(const fmu_unit_class *cls, const void *config, char *msg, size_t msg_len)
+int fmu_table_check(const fmu_unit_class *cls, const void *config, char *msg, size_t msg_len)
 {
     for (int i = 0; i < cls->nvars; ++i)
-        if (refuse(&cls->vars[i], fmu_config_get(cls, config, i), msg, msg_len)) return -1;
+        if (refuse(&cls->vars[i], fmu_table_get(cls, config, i), msg, msg_len)) return -1;
     return cls->check(config, msg, msg_len);
 }
 
-int fmu_config_row(const fmu_unit_class *cls, unsigned vr)
+int fmu_table_row(const fmu_unit_class *cls, unsigned vr)
 {
     for (int i = 0; i < cls->nvars; ++i)
         if (cls->vars[i].vr == vr) return i;

@@ -15,9 +15,9 @@
 #include "fmi3_unit.h"
 #include "pam_config.h"
 #include "pam_lines.h"
-#include "vr.h"
+#include "pam_vr.h"
 
-/* The variables that FMI 2.0 has no place for, numbered apart from vr.h's. */
+/* The variables that FMI 2.0 has no place for, numbered apart from pam_vr.h's. */
 enum { VR3_TIME = 9, VR3_P_PIPELINE = 30, VR3_V_PIPELINE = 31, VR3_P_BLADDER = 32 };
 enum { VR3_V_BLADDER = 33 };
 

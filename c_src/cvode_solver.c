@@ -1,4 +1,4 @@
-#include "pam_solver.h"
+#include "cvode_solver.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,7 +12,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
-/* Steps one pam_solver_advance may take, whatever the number of discontinuities on
+/* Steps one cvode_solver_advance may take, whatever the number of discontinuities on
  * the way: a bound on the work of one communication step (a few seconds of CPU), so
  * that an impossible problem or an absurd step fails instead of hanging. */
 static const long MAX_STEPS_PER_ADVANCE = 2000000;
@@ -25,8 +25,8 @@ static const long MAX_STEPS_PER_ADVANCE = 2000000;
 #endif
 static const int BAND_MIN_STATES = PAM_BAND_MIN_STATES;
 
-struct pam_solver {
-    pam_ode ode;
+struct cvode_solver {
+    ode_system ode;
     SUNContext ctx;
     N_Vector y, abstol;
     SUNMatrix jac;
@@ -38,8 +38,8 @@ struct pam_solver {
     int nstates;
     int restart_pending;
     long restarts;
-    pam_solver_stats before_restart; /* CVodeReInit zeroes CVODE's counters */
-    pam_solver_log log;
+    cvode_solver_stats before_restart; /* CVodeReInit zeroes CVODE's counters */
+    cvode_solver_log log;
     void *env;
     /* CVODE integrates y/nominal: masses (1e-4 kg) and pressures (1e5 Pa) in one
      * unscaled dense LU would mix nine orders of magnitude, and its round-off alone
@@ -50,7 +50,7 @@ struct pam_solver {
     double *scratch_ydot;
 };
 
-static void log_message(pam_solver *s, int level, const char *msg)
+static void log_message(cvode_solver *s, int level, const char *msg)
 {
     if (s->log) s->log(s->env, level, msg);
 }
@@ -59,17 +59,18 @@ static void error_handler(int code, const char *module, const char *function, ch
 {
     char line[512];
     snprintf(line, sizeof line, "%s %s (flag %d): %s", module, function, code, msg);
-    log_message((pam_solver *)data, code == CV_WARNING ? PAM_LOG_WARNING : PAM_LOG_ERROR, line);
+    log_message((cvode_solver *)data,
+                code == CV_WARNING ? CVODE_SOLVER_LOG_WARNING : CVODE_SOLVER_LOG_ERROR, line);
 }
 
-static void to_physical(const pam_solver *s, const double *scaled, double *phys)
+static void to_physical(const cvode_solver *s, const double *scaled, double *phys)
 {
     for (int i = 0; i < s->nstates; ++i) phys[i] = scaled[i] * s->nominal[i];
 }
 
 static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void *data)
 {
-    pam_solver *s = (pam_solver *)data;
+    cvode_solver *s = (cvode_solver *)data;
     double *out = N_VGetArrayPointer(ydot);
     to_physical(s, N_VGetArrayPointer(y), s->scratch_y);
     const int flag = s->ode.rhs(s->ode.ctx, t, s->scratch_y, s->scratch_ydot);
@@ -97,7 +98,7 @@ static void add_scaled(void *ctx, int i, int j, double value)
 static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *data, N_Vector tmp1,
                     N_Vector tmp2, N_Vector tmp3)
 {
-    pam_solver *s = (pam_solver *)data;
+    cvode_solver *s = (cvode_solver *)data;
     scaled_matrix target = {J, s->nominal, s->banded};
     (void)fy, (void)tmp1, (void)tmp2, (void)tmp3;
     to_physical(s, N_VGetArrayPointer(y), s->scratch_y);
@@ -106,17 +107,17 @@ static int jacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *d
     return 0;
 }
 
-static int failed(pam_solver *s, const char *what, int flag)
+static int failed(cvode_solver *s, const char *what, int flag)
 {
     char line[160];
     snprintf(line, sizeof line, "CVODE failed in %s (flag %d)", what, flag);
-    log_message(s, PAM_LOG_ERROR, line);
+    log_message(s, CVODE_SOLVER_LOG_ERROR, line);
     return -1;
 }
 
-int pam_solver_check(const pam_solver_settings *settings, char *msg, size_t msg_len)
+int cvode_solver_check(const cvode_solver_settings *settings, char *msg, size_t msg_len)
 {
-    const int top = settings->method == PAM_SOLVER_BDF ? 5 : 12;
+    const int top = settings->method == CVODE_SOLVER_BDF ? 5 : 12;
     if (settings->max_order > top) {
         snprintf(msg, msg_len, "max_order = %d is not accepted with solver = %d: it must be <= %d",
                  settings->max_order, settings->method, top);
@@ -125,8 +126,8 @@ int pam_solver_check(const pam_solver_settings *settings, char *msg, size_t msg_
     return 0;
 }
 
-static int configure(pam_solver *s, const double *y0, double rtol,
-                     const pam_solver_settings *settings)
+static int configure(cvode_solver *s, const double *y0, double rtol,
+                     const cvode_solver_settings *settings)
 {
     int flag;
     s->ode.nominals(s->ode.ctx, y0, s->nominal);
@@ -136,7 +137,7 @@ static int configure(pam_solver *s, const double *y0, double rtol,
         NV_Ith_S(s->abstol, i) = rtol;
         s->y_phys[i] = y0[i];
     }
-    const int adams = settings->method == PAM_SOLVER_ADAMS;
+    const int adams = settings->method == CVODE_SOLVER_ADAMS;
     s->cvode = CVodeCreate(adams ? CV_ADAMS : CV_BDF, s->ctx);
     if (!s->cvode) return failed(s, "CVodeCreate", 0);
     /* first, so that nothing CVODE reports can reach stderr */
@@ -161,12 +162,13 @@ static int configure(pam_solver *s, const double *y0, double rtol,
     return 0;
 }
 
-pam_solver *pam_solver_create(const pam_ode *ode, const double *y0, double rtol,
-                              const pam_solver_settings *settings, pam_solver_log log, void *env)
+cvode_solver *cvode_solver_create(const ode_system *ode, const double *y0, double rtol,
+                                  const cvode_solver_settings *settings, cvode_solver_log log,
+                                  void *env)
 {
-    pam_solver *s = calloc(1, sizeof *s);
+    cvode_solver *s = calloc(1, sizeof *s);
     if (!s) {
-        if (log) log(env, PAM_LOG_ERROR, "out of memory creating the solver");
+        if (log) log(env, CVODE_SOLVER_LOG_ERROR, "out of memory creating the solver");
         return NULL;
     }
     s->ode = *ode;
@@ -175,7 +177,7 @@ pam_solver *pam_solver_create(const pam_ode *ode, const double *y0, double rtol,
     s->t = ode->t0;
     s->nstates = ode->n;
     if (SUNContext_Create(NULL, &s->ctx)) {
-        log_message(s, PAM_LOG_ERROR, "SUNContext_Create failed");
+        log_message(s, CVODE_SOLVER_LOG_ERROR, "SUNContext_Create failed");
         free(s);
         return NULL;
     }
@@ -187,7 +189,7 @@ pam_solver *pam_solver_create(const pam_ode *ode, const double *y0, double rtol,
     s->y = N_VNew_Serial(n, s->ctx);
     s->abstol = N_VNew_Serial(n, s->ctx);
     int ready = s->nominal && s->y && s->abstol;
-    if (ready && settings->method == PAM_SOLVER_ADAMS) {
+    if (ready && settings->method == CVODE_SOLVER_ADAMS) {
         s->nls = SUNNonlinSol_FixedPoint(s->y, 0, s->ctx);
         ready = s->nls != NULL;
     } else if (ready) {
@@ -200,18 +202,18 @@ pam_solver *pam_solver_create(const pam_ode *ode, const double *y0, double rtol,
         ready = s->ls != NULL;
     }
     if (!ready) {
-        log_message(s, PAM_LOG_ERROR, "out of memory creating the solver's vectors");
-        pam_solver_free(s);
+        log_message(s, CVODE_SOLVER_LOG_ERROR, "out of memory creating the solver's vectors");
+        cvode_solver_free(s);
         return NULL;
     }
     if (configure(s, y0, rtol, settings)) {
-        pam_solver_free(s);
+        cvode_solver_free(s);
         return NULL;
     }
     return s;
 }
 
-void pam_solver_free(pam_solver *s)
+void cvode_solver_free(cvode_solver *s)
 {
     if (!s) return;
     if (s->cvode) CVodeFree(&s->cvode);
@@ -225,7 +227,7 @@ void pam_solver_free(pam_solver *s)
     free(s);
 }
 
-void pam_solver_request_restart(pam_solver *s) { s->restart_pending = 1; }
+void cvode_solver_request_restart(cvode_solver *s) { s->restart_pending = 1; }
 
 /* A counter CVODE cannot give reads 0. */
 static long counter(int (*get)(void *, long *), void *cvode)
@@ -234,7 +236,7 @@ static long counter(int (*get)(void *, long *), void *cvode)
     return get(cvode, &v) == CV_SUCCESS ? v : 0;
 }
 
-static void read_counters(const pam_solver *s, pam_solver_stats *c)
+static void read_counters(const cvode_solver *s, cvode_solver_stats *c)
 {
     c->steps = counter(CVodeGetNumSteps, s->cvode);
     c->rhs_evals = counter(CVodeGetNumRhsEvals, s->cvode);
@@ -245,7 +247,7 @@ static void read_counters(const pam_solver *s, pam_solver_stats *c)
     c->jac_evals = s->ls ? counter(CVodeGetNumJacEvals, s->cvode) : 0;
 }
 
-static void accumulate(pam_solver_stats *sum, const pam_solver_stats *add)
+static void accumulate(cvode_solver_stats *sum, const cvode_solver_stats *add)
 {
     sum->steps += add->steps;
     sum->rhs_evals += add->rhs_evals;
@@ -254,9 +256,9 @@ static void accumulate(pam_solver_stats *sum, const pam_solver_stats *add)
     sum->jac_evals += add->jac_evals;
 }
 
-static int restart(pam_solver *s)
+static int restart(cvode_solver *s)
 {
-    pam_solver_stats now;
+    cvode_solver_stats now;
     read_counters(s, &now);
     accumulate(&s->before_restart, &now);
     s->restarts++;
@@ -265,7 +267,7 @@ static int restart(pam_solver *s)
     return flag == CV_SUCCESS ? 0 : failed(s, "CVodeReInit", flag);
 }
 
-int pam_solver_restore(pam_solver *s, double t, const double *y)
+int cvode_solver_restore(cvode_solver *s, double t, const double *y)
 {
     for (int i = 0; i < s->nstates; ++i) {
         NV_Ith_S(s->y, i) = y[i] / s->nominal[i];
@@ -280,7 +282,7 @@ int pam_solver_restore(pam_solver *s, double t, const double *y)
  * internal step goes to the file named by $PAM_STEP_TRACE as "t h order
  * new_error_test_failures first_step_after_restart state...", physical units. The
  * process-wide file is acceptable there, never in the FMU. */
-static int cvode_to(pam_solver *s, double stop, sunrealtype *reached)
+static int cvode_to(cvode_solver *s, double stop, sunrealtype *reached)
 {
     static FILE *trace;
     if (!trace)
@@ -303,18 +305,18 @@ static int cvode_to(pam_solver *s, double stop, sunrealtype *reached)
     }
 }
 #else
-static int cvode_to(pam_solver *s, double stop, sunrealtype *reached)
+static int cvode_to(cvode_solver *s, double stop, sunrealtype *reached)
 {
     return CVode(s->cvode, stop, s->y, reached, CV_NORMAL);
 }
 #endif
 
 /* Steps taken since the last restart; CVODE counts from there. */
-static long steps_now(const pam_solver *s) { return counter(CVodeGetNumSteps, s->cvode); }
+static long steps_now(const cvode_solver *s) { return counter(CVodeGetNumSteps, s->cvode); }
 
-int pam_solver_advance(pam_solver *s, double t_end)
+int cvode_solver_advance(cvode_solver *s, double t_end)
 {
-    const double tol = pam_time_tol(t_end);
+    const double tol = ode_time_tol(t_end);
     long budget = MAX_STEPS_PER_ADVANCE;
     while (t_end - s->t > tol) {
         if (budget <= 0) {
@@ -323,7 +325,7 @@ int pam_solver_advance(pam_solver *s, double t_end)
                      "the solver took %ld steps between two communication points and stopped at t "
                      "= %.17g: split the step, or the parameters make the problem too stiff",
                      MAX_STEPS_PER_ADVANCE, s->t);
-            log_message(s, PAM_LOG_ERROR, line);
+            log_message(s, CVODE_SOLVER_LOG_ERROR, line);
             to_physical(s, N_VGetArrayPointer(s->y), s->y_phys);
             return -1;
         }
@@ -335,11 +337,11 @@ int pam_solver_advance(pam_solver *s, double t_end)
                 if (s->ode.describe_law) s->ode.describe_law(s->ode.ctx, law, sizeof law);
                 snprintf(line, sizeof line, "t = %.17g: discontinuity (%s), solver restarted", s->t,
                          law);
-                log_message(s, PAM_LOG_EVENT, line);
+                log_message(s, CVODE_SOLVER_LOG_EVENT, line);
             } else if (s->log) {
                 char line[96];
                 snprintf(line, sizeof line, "t = %.17g: inputs changed, solver restarted", s->t);
-                log_message(s, PAM_LOG_EVENT, line);
+                log_message(s, CVODE_SOLVER_LOG_EVENT, line);
             }
             if (restart(s)) return -1;
         }
@@ -368,13 +370,13 @@ int pam_solver_advance(pam_solver *s, double t_end)
     return 0;
 }
 
-double pam_solver_time(const pam_solver *s) { return s->t; }
+double cvode_solver_time(const cvode_solver *s) { return s->t; }
 
-const double *pam_solver_state(const pam_solver *s) { return s->y_phys; }
+const double *cvode_solver_state(const cvode_solver *s) { return s->y_phys; }
 
-void pam_solver_stats_get(const pam_solver *s, pam_solver_stats *stats)
+void cvode_solver_stats_get(const cvode_solver *s, cvode_solver_stats *stats)
 {
-    pam_solver_stats now;
+    cvode_solver_stats now;
     read_counters(s, &now);
     *stats = s->before_restart;
     accumulate(stats, &now);

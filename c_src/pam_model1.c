@@ -61,7 +61,7 @@ static int rhs(pam_system s, const pam_drive *d, const double *y, double *ydot)
     return 0;
 }
 
-static void jacobian(pam_system s, const pam_drive *d, const double *y, pam_jac_add add, void *ctx)
+static void jacobian(pam_system s, const pam_drive *d, const double *y, ode_jac_add add, void *ctx)
 {
     double G1_a, G1_b;
     pam_pipeline_jacobian(s, d, y, PIPE, add, ctx, &G1_a, &G1_b);
@@ -108,13 +108,13 @@ static void profile(pam_system s, const double *y, double *pipeline, double *bla
     bladder[0] = y[P1], bladder[1] = y[P2];
 }
 
-const pam_layout PAM_LAYOUT_CELL1 = {"Model 1, one cell per line",
-                                     dense,
-                                     1,
-                                     nstates,
-                                     initial_state,
-                                     nominals,
-                                     rhs,
-                                     jacobian,
-                                     outputs,
-                                     profile};
+const pam_layout PAM_LAYOUT_MODEL1 = {"Model 1, one cell per line",
+                                      dense,
+                                      1,
+                                      nstates,
+                                      initial_state,
+                                      nominals,
+                                      rhs,
+                                      jacobian,
+                                      outputs,
+                                      profile};
