@@ -33,35 +33,6 @@ add_library(sundials_cvode STATIC IMPORTED)
 set_target_properties(sundials_cvode PROPERTIES IMPORTED_LOCATION "${SUNDIALS_CVODE_ARCHIVE}"
                       INTERFACE_INCLUDE_DIRECTORIES "${SUNDIALS_ROOT}/include")
 
-# The files of each FMU binary: an FMI glue (2.0 for every FMU, 3.0 for pam3.fmu, both
-# over the shared fmu_glue.c and fmu_state.c) and one unit with its physics. Each FMU's
-# source listing (FMI 2.0: <SourceFiles> of modelDescription.xml, FMI 3.0: its
-# buildDescription.xml) names the same ones, with the SUNDIALS files the link uses, and
-# the configure step holds the two equal.
-set(PAM_CORE_SOURCES
-    c_src/pam_params.c c_src/pam_geometry.c c_src/pam_valve.c c_src/pam_flow_laws.c
-    c_src/pam_layout.c c_src/pam_pipeline.c c_src/pam_model1.c c_src/pam_model2.c
-    c_src/pam_lines.c c_src/pam_lines_jacobian.c c_src/pam_wall.c c_src/pam_kernels.c
-    c_src/pam_model.c c_src/cvode_solver.c c_src/pam_variables.c
-    c_src/pam_unit.c c_src/fmu_table.c)
-set(FMI_SHARED_SOURCES c_src/fmu_glue.c c_src/fmu_state.c)
-set(FMI2_GLUE_SOURCES
-    c_src/fmi2_glue.c c_src/fmi2_log.c c_src/fmi2_rules.c c_src/fmi2_values.c
-    c_src/fmi2_status.c c_src/fmi2_state.c ${FMI_SHARED_SOURCES})
-set(PAM_FMI2_SOURCES ${FMI2_GLUE_SOURCES} c_src/pam_fmu.c)
-# pam3.fmu: the same core through the FMI 3.0 glue, with pam's FMI 3.0 additions
-set(FMI3_GLUE_SOURCES
-    c_src/fmi3_glue.c c_src/fmi3_log.c c_src/fmi3_rules.c c_src/fmi3_values.c
-    c_src/fmi3_refused_types.c c_src/fmi3_state.c c_src/fmi3_unsupported.c ${FMI_SHARED_SOURCES})
-set(PAM_FMI3_SOURCES ${FMI3_GLUE_SOURCES} c_src/pam_fmi3_binding.c)
-# muscle.fmu: the muscle and its load, integrated by the same CVODE wrapper
-set(MUSCLE_SOURCES
-    c_src/muscle_law.c c_src/muscle_model.c c_src/muscle_variables.c c_src/muscle_unit.c
-    c_src/cvode_solver.c c_src/fmu_table.c)
-# controller.fmu: the sampled position law, no ODE and no SUNDIALS
-set(CONTROLLER_SOURCES
-    c_src/controller_law.c c_src/controller_variables.c c_src/controller_unit.c
-    c_src/fmu_table.c)
 # every FMU of the project (cmake/fmu.cmake), pam.fmu first
 set(PAM_FMU_NAMES pam muscle controller pam3)
 include(cmake/source_files.cmake)
@@ -71,9 +42,8 @@ if(PAM_WERROR)
   list(APPEND PAM_WARNINGS -Werror)
 endif()
 
-# Compile and link settings of everything built from c_src.
+# Compile and link settings of every C target of the project.
 function(pam_harden target)
-  target_include_directories(${target} PRIVATE "${CMAKE_SOURCE_DIR}/c_src")
   target_compile_options(${target} PRIVATE ${PAM_WARNINGS})
   if(MINGW)
     # C99 printf (%zu, %lld) from mingw's own stdio rather than the old msvcrt's
@@ -110,34 +80,73 @@ function(pam_link_sundials target exports)
   pam_link_shared(${target} ${exports})
 endfunction()
 
-# The physics, the solver and the variable table, compiled once for every binary. Each
-# shared library states what it exports in a linker version script instead, since the
-# FMU and the cffi core export different parts of the same objects.
-add_library(pam_core OBJECT ${PAM_CORE_SOURCES})
-set_target_properties(pam_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(pam_core PUBLIC sundials_cvode)
-if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  # calls between the objects' own functions may be inlined: nothing interposes them
-  target_compile_options(pam_core PRIVATE -fno-semantic-interposition)
+# The C code by layer (cmake/layers.cmake): each folder one target, whose files may
+# include the headers of their own folder and of the layers it uses (and of theirs), no
+# other; the compiler finds no other, and the configure step names any file that tries.
+#
+#   folder            holds                                        may include
+#   c_src/fmi         the official FMI 2.0 and 3.0 headers         -
+#   c_src/ode         what the solver asks of a system of ODEs     -
+#   c_src/solver      the CVODE wrapper                            ode; SUNDIALS (it alone)
+#   c_src/unit        what the glue asks of a unit, its table ops  -
+#   c_src/glue        life cycle, values, FMU states of both FMIs  unit
+#   c_src/glue/fmi2   the FMI 2.0 functions                        glue, unit, fmi
+#   c_src/glue/fmi3   the FMI 3.0 functions                        glue, unit, fmi
+#   c_src/pam         pam's physics                                ode
+#   c_src/muscle      the muscle and its load                      ode
+#   c_src/controller  the sampled position law                     -
+#   fmu/pam           pam.fmu's binding: table, references, unit   unit, pam, solver, ode
+#   fmu/pam3          pam3.fmu's FMI 3.0 binding over pam.fmu's    fmu/pam and what it may
+#   fmu/muscle        muscle.fmu's binding                         unit, muscle, solver, ode
+#   fmu/controller    controller.fmu's binding                     unit, controller
+#   c_src/core        libpamcore (cffi) and the in-process loop    the three bindings and
+#                                                                  what they may
+#
+# So the physics sees no FMI, no glue and no SUNDIALS, the glue no physics, no solver and
+# no binding, and nothing but a binary links a binding's FMI 2.0 entry (*_fmu.c).
+include(cmake/layers.cmake)
+#         target              folder            uses, sources
+pam_layer(fmi_headers         c_src/fmi)
+pam_layer(ode_system          c_src/ode)
+pam_layer(cvode_solver        c_src/solver      USES ode_system SUNDIALS SOURCES cvode_solver.c)
+pam_layer(fmu_unit            c_src/unit        SOURCES fmu_table.c)
+pam_layer(fmu_glue            c_src/glue        USES fmu_unit SOURCES fmu_glue.c fmu_state.c)
+pam_layer(fmi2_glue           c_src/glue/fmi2   USES fmu_glue fmi_headers
+          SOURCES fmi2_glue.c fmi2_log.c fmi2_rules.c fmi2_state.c fmi2_status.c
+                  fmi2_values.c)
+pam_layer(fmi3_glue           c_src/glue/fmi3   USES fmu_glue fmi_headers
+          SOURCES fmi3_glue.c fmi3_log.c fmi3_refused_types.c fmi3_rules.c fmi3_state.c
+                  fmi3_unsupported.c fmi3_values.c)
+pam_layer(pam_physics         c_src/pam         USES ode_system
+          SOURCES pam_flow_laws.c pam_geometry.c pam_kernels.c pam_layout.c pam_lines.c
+                  pam_lines_jacobian.c pam_model.c pam_model1.c pam_model2.c pam_params.c
+                  pam_pipeline.c pam_valve.c pam_wall.c)
+pam_layer(muscle_physics      c_src/muscle      USES ode_system
+          SOURCES muscle_law.c muscle_model.c)
+pam_layer(controller_law      c_src/controller  SOURCES controller_law.c)
+pam_layer(pam_binding         fmu/pam           USES fmu_unit pam_physics cvode_solver
+          SOURCES pam_unit.c pam_variables.c)
+pam_layer(pam_fmu             fmu/pam           USES pam_binding SOURCES pam_fmu.c)
+pam_layer(pam3_binding        fmu/pam3          USES pam_binding SOURCES pam_fmi3_binding.c)
+pam_layer(muscle_binding      fmu/muscle        USES fmu_unit muscle_physics cvode_solver
+          SOURCES muscle_unit.c muscle_variables.c)
+pam_layer(muscle_fmu          fmu/muscle        USES muscle_binding SOURCES muscle_fmu.c)
+pam_layer(controller_binding  fmu/controller    USES fmu_unit controller_law
+          SOURCES controller_unit.c controller_variables.c)
+pam_layer(controller_fmu      fmu/controller    USES controller_binding SOURCES controller_fmu.c)
+if(PAM_FMU_ONLY)
+  set(fmu_only EXCLUDE_FROM_ALL) # the cross build of the FMUs has no core library
 endif()
-pam_harden(pam_core)
-
-# The FMI 2.0 glue with pam's unit binding; the FMU links it, and so does the fuzzer.
-add_library(pam_fmi2 OBJECT ${PAM_FMI2_SOURCES})
-set_target_properties(pam_fmi2 PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
-pam_harden(pam_fmi2)
-
-# The FMI 3.0 glue with pam's FMI 3.0 unit, over the same core objects.
-add_library(pam_fmi3 OBJECT ${PAM_FMI3_SOURCES})
-set_target_properties(pam_fmi3 PROPERTIES POSITION_INDEPENDENT_CODE ON C_VISIBILITY_PRESET hidden)
-pam_harden(pam_fmi3)
+pam_layer(pam_core_api        c_src/core        USES pam_binding muscle_binding controller_binding
+          API ${fmu_only} SOURCES pam_api.c pam_loop.c)
+pam_check_layers()
 
 # A plain FMI master reading call scripts, FMI 2.0 or 3.0 as the binary it loads: the same
 # program on every platform, so that a win64 build under wine and a linux64 build can be
 # compared call by call.
 add_executable(fmi_script tests/c/fmi_script.c tests/c/script_fmi2.c tests/c/script_fmi3.c)
 pam_harden(fmi_script)
-target_link_libraries(fmi_script PRIVATE ${CMAKE_DL_LIBS})
+target_link_libraries(fmi_script PRIVATE fmi_headers ${CMAKE_DL_LIBS})
 
 if(NOT PAM_FMU_ONLY)
   option(PAM_PYTHON_NATIVE "Copy the FMUs and the core library into python/pam/_native" ON)
@@ -145,52 +154,52 @@ if(NOT PAM_FMU_ONLY)
   add_custom_target(fmu ALL)
 endif()
 
-# The FMUs, each the glue with its unit (cmake/fmu.cmake). pam.fmu links the objects it
-# shares with the core library and the fuzzer.
+# The FMUs, each an FMI glue with one FMU's binding (cmake/fmu.cmake), each linking the
+# layers these use.
 include(cmake/fmu.cmake)
 pam_add_fmu(pam XML "${CMAKE_SOURCE_DIR}/modelDescription.xml"
-            DOCUMENTATION "${CMAKE_SOURCE_DIR}/fmu/documentation"
-            SOURCES ${PAM_CORE_SOURCES} ${PAM_FMI2_SOURCES} OBJECTS pam_fmi2 pam_core SUNDIALS)
+            DOCUMENTATION "${CMAKE_SOURCE_DIR}/fmu/pam/documentation"
+            LAYERS fmi2_glue pam_fmu SUNDIALS)
 pam_add_fmu(muscle XML "${CMAKE_SOURCE_DIR}/fmu/muscle/modelDescription.xml"
             DOCUMENTATION "${CMAKE_SOURCE_DIR}/fmu/muscle/documentation"
-            SOURCES ${MUSCLE_SOURCES} ${FMI2_GLUE_SOURCES} c_src/muscle_fmu.c SUNDIALS)
+            LAYERS fmi2_glue muscle_fmu SUNDIALS)
 pam_add_fmu(controller XML "${CMAKE_SOURCE_DIR}/fmu/controller/modelDescription.xml"
             DOCUMENTATION "${CMAKE_SOURCE_DIR}/fmu/controller/documentation"
-            SOURCES ${CONTROLLER_SOURCES} ${FMI2_GLUE_SOURCES} c_src/controller_fmu.c)
+            LAYERS fmi2_glue controller_fmu)
 pam_add_fmu(pam3 FMI 3 XML "${CMAKE_SOURCE_DIR}/fmu/pam3/modelDescription.xml"
             BUILD_DESCRIPTION "${CMAKE_SOURCE_DIR}/fmu/pam3/buildDescription.xml"
             DOCUMENTATION "${CMAKE_SOURCE_DIR}/fmu/pam3/documentation"
-            SOURCES ${PAM_CORE_SOURCES} ${PAM_FMI3_SOURCES} OBJECTS pam_fmi3 pam_core SUNDIALS)
+            LAYERS fmi3_glue pam3_binding SUNDIALS)
 
 if(NOT PAM_FMU_ONLY)
-  # The core for Python's cffi: the same objects, with the pam_* API of pam_api.h.
-  # and the closed loop's other two units, stepped with pam's in process (pam_loop.c)
-  add_library(pamcore SHARED c_src/pam_api.c c_src/pam_loop.c c_src/muscle_law.c
-              c_src/muscle_model.c c_src/muscle_variables.c c_src/muscle_unit.c
-              c_src/controller_law.c c_src/controller_variables.c c_src/controller_unit.c)
-  target_link_libraries(pamcore PRIVATE pam_core)
+  # The core library for Python's cffi: the pam_* API of c_src/core/pam_api.h over
+  # pam.fmu's unit, and the closed loop's three units stepped in process (pam_loop.c).
+  add_library(pamcore SHARED)
+  pam_layer_link(pamcore pam_core_api)
   pam_harden(pamcore)
   pam_link_sundials(pamcore exports_core.map)
   install(TARGETS pamcore LIBRARY DESTINATION lib)
+  set(api_header "${CMAKE_SOURCE_DIR}/c_src/core/pam_api.h")
   if(PAM_PYTHON_NATIVE)
     add_custom_command(
       OUTPUT "${PAM_PYTHON_NATIVE_DIR}/libpamcore.so" "${PAM_PYTHON_NATIVE_DIR}/pam_api.h"
       COMMAND "${CMAKE_COMMAND}" -E make_directory "${PAM_PYTHON_NATIVE_DIR}"
       COMMAND "${CMAKE_COMMAND}" -E copy "$<TARGET_FILE:pamcore>" "${PAM_PYTHON_NATIVE_DIR}/libpamcore.so"
-      COMMAND "${CMAKE_COMMAND}" -E copy "${CMAKE_SOURCE_DIR}/c_src/pam_api.h" "${PAM_PYTHON_NATIVE_DIR}/pam_api.h"
-      DEPENDS pamcore "${CMAKE_SOURCE_DIR}/c_src/pam_api.h"
+      COMMAND "${CMAKE_COMMAND}" -E copy "${api_header}" "${PAM_PYTHON_NATIVE_DIR}/pam_api.h"
+      DEPENDS pamcore "${api_header}"
       COMMENT "Copying the core library into the Python package")
     add_custom_target(python_native ALL DEPENDS "${PAM_PYTHON_NATIVE_DIR}/libpamcore.so")
   endif()
   # Every unit's table of variables as JSON, for the tests that hold each
-  # modelDescription.xml against the C code.
-  add_executable(fmu_tables tests/c/fmu_tables.c c_src/muscle_variables.c
-                 c_src/controller_variables.c c_src/pam_variables.c)
+  # modelDescription.xml against the C code: the tables' data, none of the units' code.
+  add_executable(fmu_tables tests/c/fmu_tables.c fmu/pam/pam_variables.c
+                 fmu/muscle/muscle_variables.c fmu/controller/controller_variables.c)
   pam_harden(fmu_tables)
+  pam_layer_headers(fmu_tables pam_binding muscle_binding controller_binding)
   # muscle_model.c's analytic Jacobian against differences of its right-hand side
-  add_executable(muscle_jacobian tests/c/muscle_jacobian.c c_src/muscle_law.c
-                 c_src/muscle_model.c)
+  add_executable(muscle_jacobian tests/c/muscle_jacobian.c)
   pam_harden(muscle_jacobian)
+  pam_layer_link(muscle_jacobian muscle_physics)
   target_link_libraries(muscle_jacobian PRIVATE m)
   enable_testing()
   add_test(NAME muscle_jacobian COMMAND muscle_jacobian)

@@ -8,8 +8,8 @@ build/pam.fmu, build/libpamcore.so, build/fmi_script and build/win64/):
 
 Everything in one run, side by side: the scipy reference, the C core through cffi,
 pam.fmu through fmpy and through the minimal C master of bench/c_master.c (built here
-with the system's cc against the headers of c_src), the win64 binary under wine, the
-200-frequency x 2-model scan of `pam scan`, instruction profiles from callgrind, and
+with the system's cc against the FMI headers and two of pam's), the win64 binary under
+wine, the 200-frequency x 2-model scan of `pam scan`, instruction profiles from callgrind, and
 the solver studies behind the defaults. Core variants (band/dense threshold, step
 trace) are the project's CMake build with an extra -D, each in a build-bench-NAME tree.
 Times are medians of repeated runs (wall clock); errors are max |p2 - p2_ref| over the

@@ -71,7 +71,7 @@ def first_line(cmd: list[str]) -> str:
 def commit() -> str:
     """The commit measured, and whether the sources the binaries come from differ."""
     head = sh(["git", "-C", str(ROOT), "rev-parse", "--short=12", "HEAD"]).strip()
-    dirty = sh(["git", "-C", str(ROOT), "status", "--porcelain", "--", "c_src", "cmake",
+    dirty = sh(["git", "-C", str(ROOT), "status", "--porcelain", "--", "c_src", "fmu", "cmake",
                 "CMakeLists.txt", "modelDescription.xml"]).strip()
     return head + (" with uncommitted changes to the C sources or the build" if dirty else
                    " (C sources and build files as committed)")
@@ -114,16 +114,17 @@ def stale_build() -> list[str]:
     if missing:
         return missing
     oldest = min(b.stat().st_mtime for b in built)
-    return [str(f.relative_to(ROOT)) for f in sorted((ROOT / "c_src").iterdir())
-            if f.stat().st_mtime > oldest]
+    return [str(f.relative_to(ROOT)) for folder in ("c_src", "fmu")
+            for f in sorted((ROOT / folder).rglob("*.[ch]")) if f.stat().st_mtime > oldest]
 
 
 # ------------------------------------------------------------------ C builds
 def build_master() -> Path:
-    """bench/c_master.c, Linux only, against the headers of c_src and nothing else: it
-    dlopens the binaries it times."""
+    """bench/c_master.c, Linux only, against the FMI headers, pam's value references and
+    the core library's API header, nothing else: it dlopens the binaries it times."""
     out = WORK / "c_master"
-    subprocess.run(["cc", "-O3", "-std=c99", f"-I{ROOT / 'c_src'}",
+    headers = [f"-I{ROOT / folder}" for folder in ("c_src/fmi", "fmu/pam", "c_src/core")]
+    subprocess.run(["cc", "-O3", "-std=c99", *headers,
                     str(ROOT / "bench" / "c_master.c"), "-o", str(out), "-ldl"], check=True)
     return out
 

@@ -1,6 +1,6 @@
-# pam_add_fmu: one of the project's FMUs, each an FMI glue (c_src/fmi2_*.c or
-# c_src/fmi3_*.c, over the shared c_src/fmu_glue.c and fmu_state.c) with one simulation
-# unit. It makes the binary of the platform being built (binaries/<platform>/<NAME>.<ext>,
+# pam_add_fmu: one of the project's FMUs, each an FMI glue (c_src/glue/fmi2 or
+# c_src/glue/fmi3, over c_src/glue) with one FMU's binding (fmu/NAME: its unit over its
+# physics). It makes the binary of the platform being built (binaries/<platform>/<NAME>.<ext>,
 # the platform named as the FMU's FMI version names it) and, in a full build, packages
 # <NAME>.fmu with the win64 binary of the cross build beside it, the sources of its source
 # listing for any other platform, and documentation/ with the licences; a copy goes into
@@ -12,13 +12,12 @@
 #               [BUILD_DESCRIPTION file]  FMI 3.0: the hand-written buildDescription.xml,
 #                                     which becomes sources/buildDescription.xml
 #               DOCUMENTATION folder  what documentation/ holds besides the licences
-#               SOURCES files...      the binary's project sources, glue included: the
-#                                     source listing (FMI 2.0: the <SourceFiles> of XML;
-#                                     FMI 3.0: the <SourceFile>s of BUILD_DESCRIPTION)
-#                                     must name the same files
-#               [OBJECTS targets...]  object libraries holding those sources, to link
-#                                     instead of compiling them again (pam's objects,
-#                                     which the core library and the fuzzer share)
+#               LAYERS layers...      the glue and the binding (cmake/layers.cmake): the
+#                                     binary links them and every layer they use (the
+#                                     global property PAM_FMU_LAYERS_<NAME> keeps them), and
+#                                     the source listing (FMI 2.0: the <SourceFiles> of
+#                                     XML; FMI 3.0: the <SourceFile>s of
+#                                     BUILD_DESCRIPTION) must name the same .c files
 #               [SUNDIALS])           the unit links CVODE: sources/ then holds the
 #                                     SUNDIALS files the link uses, checked against the
 #                                     link map, and documentation/ SUNDIALS' licence
@@ -32,7 +31,7 @@ set(PAM_PYTHON_NATIVE_DIR "${CMAKE_SOURCE_DIR}/python/pam/_native")
 
 function(pam_add_fmu name)
   cmake_parse_arguments(PARSE_ARGV 1 FMU "SUNDIALS" "FMI;XML;BUILD_DESCRIPTION;DOCUMENTATION"
-                        "SOURCES;OBJECTS")
+                        "LAYERS")
   if(NOT name IN_LIST PAM_FMU_NAMES)
     message(FATAL_ERROR "pam_add_fmu(${name}): add ${name} to PAM_FMU_NAMES")
   endif()
@@ -51,16 +50,14 @@ function(pam_add_fmu name)
   else()
     message(FATAL_ERROR "pam_add_fmu(${name}): FMI is 2, or 3 with a BUILD_DESCRIPTION")
   endif()
-  pam_check_source_files("${listing}" ${FMU_SOURCES})
+  set_property(GLOBAL PROPERTY PAM_FMU_LAYERS_${name} ${FMU_LAYERS})
+  pam_layer_sources(sources ${FMU_LAYERS})
+  pam_check_source_files("${listing}" ${sources})
 
   # the binary: only the fmi2* or fmi3* functions are visible (on Windows, the
   # FMI2_Export or FMI3_Export of the official headers marks them and nothing else)
-  if(FMU_OBJECTS)
-    add_library(${name} SHARED)
-    target_link_libraries(${name} PRIVATE ${FMU_OBJECTS})
-  else()
-    add_library(${name} SHARED ${FMU_SOURCES})
-  endif()
+  add_library(${name} SHARED)
+  pam_layer_link(${name} ${FMU_LAYERS})
   set_target_properties(${name} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden)
   pam_harden(${name})
   if(FMU_SUNDIALS)
@@ -85,7 +82,17 @@ function(pam_add_fmu name)
     list(APPEND depends pam_win64)
   endif()
   file(GLOB documentation CONFIGURE_DEPENDS "${FMU_DOCUMENTATION}/*")
-  file(GLOB headers CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/c_src/*.h")
+  file(GLOB_RECURSE headers CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/c_src/*.h"
+       "${CMAKE_SOURCE_DIR}/fmu/*.h")
+  # the folders of the layers' headers, for the packaging's list of included headers
+  pam_layer_closure(layers ${FMU_LAYERS})
+  set(folders "")
+  foreach(layer IN LISTS layers)
+    get_property(folder GLOBAL PROPERTY PAM_LAYER_FOLDER_${layer})
+    list(APPEND folders "${CMAKE_SOURCE_DIR}/${folder}")
+  endforeach()
+  string(REPLACE ";" "|" folders_arg "${folders}")
+  string(REPLACE ";" "|" sources_arg "${sources}")
   set(output "${CMAKE_BINARY_DIR}/${name}.fmu")
   string(REPLACE ";" "|" binaries_arg "${binaries}")
   if(FMU_SUNDIALS)
@@ -100,11 +107,12 @@ function(pam_add_fmu name)
             "-DDOCUMENTATION=${FMU_DOCUMENTATION}"
             "-DBINARIES=${binaries_arg}" "-DSUNDIALS=${sundials}"
             "-DSUNDIALS_SOURCE=${PAM_SUNDIALS_SOURCE}" "-DSUNDIALS_ROOT=${SUNDIALS_ROOT}"
+            "-DSOURCES=${sources_arg}" "-DINCLUDE_DIRS=${folders_arg}"
             "-DLINK_MAP=${map}" "-DCC=${CMAKE_C_COMPILER}"
             -P "${CMAKE_SOURCE_DIR}/cmake/package_fmu.cmake"
     DEPENDS ${depends} "${FMU_XML}" ${FMU_BUILD_DESCRIPTION} "${CMAKE_SOURCE_DIR}/LICENSE"
             "${CMAKE_SOURCE_DIR}/cmake/package_fmu.cmake" ${documentation} ${headers}
-            ${FMU_SOURCES}
+            ${sources}
     COMMENT "Packaging ${name}.fmu"
     VERBATIM)
   add_custom_target(fmu_${name} ALL DEPENDS "${output}")

@@ -8,13 +8,16 @@
 #   SUNDIALS                    ON if the binary links CVODE
 #   SUNDIALS_SOURCE             Debian's SUNDIALS source tree (scripts/sundials.sh)
 #   SUNDIALS_ROOT               the installed SUNDIALS whose generated headers are used
+#   SOURCES                     the project's .c files of the binary, |-separated paths
+#   INCLUDE_DIRS                the folders of the headers they may include, |-separated
 #   LINK_MAP                    the FMU link's map file, or empty
 #   CC                          a C compiler, to list the headers each source includes
 #
-# sources/ holds the project's files flat, the SUNDIALS files the link uses in
-# sundials_src/ with their private headers, and SUNDIALS' public headers in their usual
-# folders, so that the one include folder a source build gets (sources/) serves every
-# #include as written.
+# sources/ holds the project's files flat (their names are unique across the folders of
+# c_src/ and fmu/, and every #include of theirs is a plain name), the SUNDIALS files the
+# link uses in sundials_src/ with their private headers, and SUNDIALS' public headers in
+# their usual folders, so that the one include folder a source build gets (sources/)
+# serves every #include as written.
 include("${REPO}/cmake/source_files.cmake")
 
 file(REMOVE_RECURSE "${FMU_DIR}")
@@ -22,6 +25,8 @@ file(MAKE_DIRECTORY "${FMU_DIR}/sources" "${FMU_DIR}/documentation/licenses")
 configure_file("${XML}" "${FMU_DIR}/modelDescription.xml" COPYONLY)
 
 string(REPLACE "|" ";" BINARIES "${BINARIES}")
+string(REPLACE "|" ";" SOURCES "${SOURCES}")
+string(REPLACE "|" ";" INCLUDE_DIRS "${INCLUDE_DIRS}")
 foreach(pair IN LISTS BINARIES)
   string(REGEX REPLACE "=.*" "" platform "${pair}")
   string(REGEX REPLACE "^[^=]*=" "" binary "${pair}")
@@ -62,8 +67,18 @@ foreach(name IN LISTS listed)
     file(COPY ${found} DESTINATION "${FMU_DIR}/sources/sundials_src")
     list(APPEND sources ${found})
   else()
-    file(COPY "${REPO}/c_src/${name}" DESTINATION "${FMU_DIR}/sources")
-    list(APPEND sources "${REPO}/c_src/${name}")
+    set(path "")
+    foreach(source IN LISTS SOURCES)
+      get_filename_component(source_name "${source}" NAME)
+      if(source_name STREQUAL name)
+        set(path "${source}")
+      endif()
+    endforeach()
+    if(NOT path)
+      message(FATAL_ERROR "${LISTING} lists ${name}, which is none of the binary's sources")
+    endif()
+    file(COPY "${path}" DESTINATION "${FMU_DIR}/sources")
+    list(APPEND sources "${path}")
   endif()
 endforeach()
 
@@ -86,8 +101,12 @@ endif()
 
 # Every header the sources include, as the compiler finds it, to its place in sources/.
 # (the source tree first: only the two generated headers come from the installed prefix)
-set(include_flags "-I${REPO}/c_src" "-I${SUNDIALS_SOURCE}/include"
-                  "-I${SUNDIALS_SOURCE}/src/sundials" "-I${SUNDIALS_ROOT}/include")
+set(include_flags "")
+foreach(folder IN LISTS INCLUDE_DIRS)
+  list(APPEND include_flags "-I${folder}")
+endforeach()
+list(APPEND include_flags "-I${SUNDIALS_SOURCE}/include" "-I${SUNDIALS_SOURCE}/src/sundials"
+     "-I${SUNDIALS_ROOT}/include")
 foreach(source IN LISTS sources)
   execute_process(COMMAND "${CC}" -MM ${include_flags} "${source}"
                   OUTPUT_VARIABLE deps RESULT_VARIABLE status ERROR_VARIABLE errors)
@@ -103,8 +122,9 @@ foreach(source IN LISTS sources)
     endif()
     get_filename_component(header "${header}" ABSOLUTE)
     get_filename_component(name "${header}" NAME)
-    string(FIND "${header}" "${REPO}/c_src/" in_repo)
-    if(in_repo EQUAL 0)
+    string(FIND "${header}" "${REPO}/c_src/" in_c_src)
+    string(FIND "${header}" "${REPO}/fmu/" in_fmu)
+    if(in_c_src EQUAL 0 OR in_fmu EQUAL 0)
       set(target "${FMU_DIR}/sources")
     elseif(header MATCHES "/include/([a-z_]+)/[^/]+$")
       set(target "${FMU_DIR}/sources/${CMAKE_MATCH_1}")

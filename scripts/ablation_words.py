@@ -257,7 +257,7 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         "**Waveforms: both.** The sine (eq. 30) is the paper's: all its figures use it, so "
         "under it levels (a) to (d) answer what the paper's algorithm finds with more "
         "physics. But it prescribes the valve's outlet pressure: there is no valve in it to "
-        "switch, and `t_open`, `t_close` act on the square PWM only (c_src/pam_valve.c), so "
+        "switch, and `t_open`, `t_close` act on the square PWM only (c_src/pam/pam_valve.c), so "
         "under the sine (e) is (d) and is not run again. The square PWM (`waveform` = 1, "
         "`duty` = 0.5) is the real on–off valve, with every level.",
     ]

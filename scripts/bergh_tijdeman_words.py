@@ -130,7 +130,7 @@ def words(data: dict, tables: dict[str, list[str]]) -> list[str]:
         "",
         "The errors multiply: core/exact = (core/kernels) × (kernels/exact), where "
         "'kernels' is Bergh and Tijdeman's formula with the core's fitted sums of "
-        "exponentials (c_src/pam_kernels.c) in place of the exact functions: no grid, no "
+        "exponentials (c_src/pam/pam_kernels.c) in place of the exact functions: no grid, no "
         "time stepping. 'Closed volume' is the exact formula with a closed cylinder as long "
         "as it is wide, whose end caps conduct too (`pam.bergh_tijdeman.closed_cylinder`), "
         "against the long cylinder that both the core and the reference above take.",
@@ -141,7 +141,7 @@ def words(data: dict, tables: dict[str, list[str]]) -> list[str]:
         f"where there are resonances ({100 * grid_rms:.2f} % for {grid_worst}, "
         "overdamped, where the response falls by three orders of magnitude over the band"
         "); the rest is the kernels'. Their impedance has a relative "
-        "error of 0.37 % over Wo 0.3 to 100 (the fit's table in c_src/pam_kernels.c), "
+        "error of 0.37 % over Wo 0.3 to 100 (the fit's table in c_src/pam/pam_kernels.c), "
         f"which shifts every resonance with Wo above 4 by {100 * min(kernel_shift):+.2f} "
         f"to {100 * max(kernel_shift):+.2f} % in frequency (the kernels alone: "
         f"{100 * min(kernel_freq):+.2f} % at the lowest peak, Wo 2.3). Where the rms "

@@ -1,5 +1,5 @@
-"""Fit the three kernels of c_src/pam_kernels.h as sums of exponentials and write
-c_src/pam_kernels.c.
+"""Fit the three kernels of c_src/pam/pam_kernels.h as sums of exponentials and write
+c_src/pam/pam_kernels.c.
 
 Each kernel is fitted, for M = 1, 2, ... terms, to the exact laminar result of
 pam.tube_acoustics, and the smallest M that meets TARGET in both error measures over
@@ -59,7 +59,7 @@ sys.path.insert(0, str(ROOT / "python"))  # runnable without PYTHONPATH too
 
 from pam import tube_acoustics as ta  # noqa: E402 (after the sys.path insert)
 
-OUTPUT = ROOT / "c_src" / "pam_kernels.c"
+OUTPUT = ROOT / "c_src" / "pam" / "pam_kernels.c"
 TARGET = 0.01  # maximum relative error of both measures over the band
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
 # Terms fitted beyond the chosen count. None: those fits are not reproducible across

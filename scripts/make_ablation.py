@@ -48,7 +48,7 @@ from pam.tables import write_columns  # noqa: E402
 OUT = REPO / "docs" / "figures" / "ablation"
 WAVEFORMS = {"sine": 2, "square": 1}
 SEGMENTS = 32
-# ISO 6358's reference state, as the core converts with it (c_src/pam_variables.c)
+# ISO 6358's reference state, as the core converts with it (fmu/pam/pam_variables.c)
 RHO0, T0 = 1.185, 293.15
 # a solenoid valve's critical pressure ratio: the value of SMC's worked example of the
 # ISO 6358 flow characteristics of its solenoid valves (C = 2 dm3/(s.bar), b = 0.3),

@@ -14,7 +14,7 @@ kernels/exact):
   a conducting volume of the bladder's radius, at N = 32 ... 256;
 - "quasi": the quasi-steady options (friction 1/2, capacitance 1/2) against the same;
 - "kernels": Bergh and Tijdeman with the core's fitted sums of exponentials
-  (c_src/pam_kernels.c) in place of the exact functions, against the exact: the kernels'
+  (c_src/pam/pam_kernels.c) in place of the exact functions, against the exact: the kernels'
   own error, no discretisation;
 - "grid": the core against that kernel formula: discretisation alone;
 - "end caps": the exact formula with a closed cylinder (its end caps conducting too)
@@ -84,7 +84,7 @@ def geometry(name: str) -> tuple[tr.Geometry, float]:
 
 def kernel_physics() -> dict[str, bt.Transfer]:
     """The core's kernels as Bergh and Tijdeman's transfer functions."""
-    kernels = fit_kernels.parse((REPO / "c_src" / "pam_kernels.c").read_text())
+    kernels = fit_kernels.parse((REPO / "c_src" / "pam" / "pam_kernels.c").read_text())
     wz, nz = kernels["PAM_KERNEL_ZIELKE"]
     wt, nt = kernels["PAM_KERNEL_THERMAL"]
 

@@ -261,18 +261,18 @@ def measure(workers: int, results: dict) -> dict:
 
 def _commit() -> str:
     """HEAD, and whether the core library was built from sources that differ from it: an
-    uncommitted change in c_src counts if its file is older than the library."""
+    uncommitted change in c_src or fmu counts if its file is older than the library."""
     try:
         head = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=REPO, text=True,
                               capture_output=True, check=True).stdout.strip()
-        status = subprocess.run(["git", "status", "--porcelain", "c_src"], cwd=REPO,
+        status = subprocess.run(["git", "status", "--porcelain", "c_src", "fmu"], cwd=REPO,
                                 text=True, capture_output=True, check=True).stdout
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
     built = core_library().stat().st_mtime
     paths = [REPO / line[3:].split(" -> ")[-1] for line in status.splitlines() if line.strip()]
     included = [path for path in paths if path.exists() and path.stat().st_mtime <= built]
-    return head + (" + uncommitted changes in c_src" if included else "")
+    return head + (" + uncommitted changes in c_src or fmu" if included else "")
 
 
 def main() -> None:

@@ -186,7 +186,7 @@ def render(results: Mapping) -> str:
         "`pam loop-scan --regime periodic` solves for the closed loop's positioning point "
         "the same way, on the loop's own PWM period map (`python/pam/regime/loop_map.py`): "
         "pam.fmu's, muscle.fmu's and controller.fmu's units stepped in one process by the "
-        "co-simulation runners' scheme (`c_src/pam_loop.c`, `python/pam/loop_core.py`), "
+        "co-simulation runners' scheme (`c_src/core/pam_loop.c`, `python/pam/loop_core.py`), "
         "whose state at a period start, the three units' and the values passed between "
         "them, is the map's: pam's state reduced as above, the muscle's lift and "
         "velocity (scaled by 0.1 mm and 1 mm/s), the values passed and the controller's "

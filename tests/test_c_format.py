@@ -5,14 +5,13 @@ import subprocess
 
 from checkout import REPO
 
-FOLDERS = ("c_src", "tests/c", "fuzz", "bench")
-THEIRS = {"fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h",
-          "fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h"}
+FOLDERS = ("c_src", "fmu", "tests/c", "fuzz", "bench")
+THEIRS = REPO / "c_src" / "fmi"
 
 
 def project_c_files():
-    files = [p for folder in FOLDERS for p in sorted((REPO / folder).glob("*.[ch]"))]
-    return [p for p in files if p.name not in THEIRS]
+    files = [p for folder in FOLDERS for p in sorted((REPO / folder).rglob("*.[ch]"))]
+    return [p for p in files if p.parent != THEIRS]
 
 
 def test_every_project_c_file_is_formatted():

@@ -7,12 +7,12 @@ implements it independently. The checks:
 - every file the table names defines every function named with it, and cites the
   equation in a comment ("eq. 4", "eqs. 21, 22", "eqs. 23-27", "(eq. 30)"), or, where
   the cell says "(as ...)", cites what it names there instead;
-- conversely, every equation label in c_src (comments and string literals) and in
+- conversely, every equation label in c_src and fmu (comments and string literals) and in
   reference.py (comments and docstrings) is one the table gives for that same file. A
   header counts with its .c file; a file the table does not name may cite only
   equations the table has;
 - every state rate that carries a label in the code (`ydot[P1] = ...; /* eq. 24 */` in
-  c_src, the rows of the rate lists in reference.py) carries the one that the state
+  c_src/pam, the rows of the rate lists in reference.py) carries the one that the state
   tables of sections 5 and 6 give, and every such row of the C layouts has one;
 - every reading cited ("reading 5", "section 12 item 6", "sec. 12.3") is an item of
   section 12.
@@ -33,7 +33,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 DOC = "docs/model.md"
-C_DIR = "c_src"
+C_DIRS = ("c_src", "fmu")
+PHYSICS = "c_src/pam"
 REF = "python/pam/reference.py"
 REF_KEY = "reference.py"
 # the equations the table must map, at least
@@ -123,7 +124,7 @@ class Module:
 def read_sources(root: Path) -> dict[str, Module]:
     """Modules keyed by their .c file's name ('pam_pipeline.c') and 'reference.py'."""
     modules: dict[str, Module] = {}
-    for path in sorted((root / C_DIR).glob("*.[ch]")):
+    for path in sorted(p for d in C_DIRS for p in (root / d).rglob("*.[ch]")):
         text = path.read_text(encoding="utf-8", errors="replace")
         module = modules.setdefault(path.stem + ".c", Module())
         for m in C_PIECE.finditer(text):
@@ -227,7 +228,7 @@ def check_c_rates(root: Path, tables: dict[str, list[tuple[str, str, int]]]) -> 
         expected: dict[str, set[tuple[str, int]]] = {}
         for state, kind, number in (row for section in sections for row in tables[section]):
             expected.setdefault(state, set()).add((kind, number))
-        lines = (root / C_DIR / name).read_text(encoding="utf-8").splitlines()
+        lines = (root / PHYSICS / name).read_text(encoding="utf-8").splitlines()
         for number, line in enumerate(lines, 1):
             match = rate.search(line)
             state = match.group(1).lower() if match else None
@@ -340,9 +341,9 @@ def scratch_copy(tmp_path: Path) -> Path:
     for rel in (DOC, REF):
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy(ROOT / rel, tmp_path / rel)
-    (tmp_path / C_DIR).mkdir()
-    for path in (ROOT / C_DIR).glob("*.[ch]"):
-        shutil.copy(path, tmp_path / C_DIR / path.name)
+    for path in (p for d in C_DIRS for p in (ROOT / d).rglob("*.[ch]")):
+        (tmp_path / path.relative_to(ROOT)).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(path, tmp_path / path.relative_to(ROOT))
     return tmp_path
 
 
@@ -357,14 +358,14 @@ def append(path: Path, new: str) -> None:
 
 @pytest.mark.parametrize(("mutate", "blamed"), [
     # a number the file implements nowhere
-    (lambda r: replace_once(r / C_DIR / "pam_pipeline.c", "/* eq. 18 */", "/* eq. 16 */"),
+    (lambda r: replace_once(r / PHYSICS / "pam_pipeline.c", "/* eq. 18 */", "/* eq. 16 */"),
      "pam_pipeline.c"),
-    (lambda r: replace_once(r / C_DIR / "pam_valve.c", "/* eq. 30 */", "/* eq. 3 */"),
+    (lambda r: replace_once(r / PHYSICS / "pam_valve.c", "/* eq. 30 */", "/* eq. 3 */"),
      "pam_valve.c"),
-    (lambda r: append(r / C_DIR / "pam_valve.h", "/* the sine of eq. 29 */\n"), "pam_valve"),
+    (lambda r: append(r / PHYSICS / "pam_valve.h", "/* the sine of eq. 29 */\n"), "pam_valve"),
     (lambda r: append(r / REF, "# the pipeline mass of eq. 17\n"), "reference.py"),
     # a number the file implements, on the wrong rate
-    (lambda r: replace_once(r / C_DIR / "pam_model1.c", "/* eq. 24 */", "/* eq. 25 */"),
+    (lambda r: replace_once(r / PHYSICS / "pam_model1.c", "/* eq. 24 */", "/* eq. 25 */"),
      "pam_model1.c"),
     # a wrong cell of the table
     (lambda r: replace_once(r / DOC, "| `pam_valve.c`: `pam_valve_pressure` |",

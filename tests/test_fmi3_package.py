@@ -30,7 +30,7 @@ TYPES = {"Real": "Float64", "Integer": "Int32", "Enumeration": "Enumeration",
          "Boolean": "Boolean"}
 STRUCTURAL = {"N_L", "N_0"}
 FUNCTIONS = {line.split()[2].rstrip(";")
-             for line in (REPO / "c_src" / "fmi3Functions.h").read_text().splitlines()
+             for line in (REPO / "c_src" / "fmi" / "fmi3Functions.h").read_text().splitlines()
              if line.startswith("FMI3_Export ")}
 
 
@@ -108,7 +108,8 @@ def test_build_description_lists_every_source_in_the_archive():
     (files,) = [s.sourceFiles for s in config.sourceFileSets]
     sources = unzipped("pam3") / "sources"
     assert all((sources / f).is_file() for f in files)
-    assert {"fmi3_glue.c", "fmu_glue.c", "fmu_state.c", "pam_fmi3_binding.c", "pam_unit.c"} <= set(files)
+    assert {"fmi3_glue.c", "fmu_glue.c", "fmu_state.c", "pam_fmi3_binding.c",
+            "pam_unit.c"} <= set(files)
     assert any(f.startswith("sundials_src/") for f in files)
     assert not any(f.startswith("fmi2_") for f in files)  # FMI 3.0's glue only
 

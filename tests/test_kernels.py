@@ -1,4 +1,4 @@
-"""c_src/pam_kernels.c: what scripts/fit_kernels.py writes, and the kernels it holds meet
+"""c_src/pam/pam_kernels.c: what scripts/fit_kernels.py writes, and the kernels it holds meet
 the script's stated accuracy, are passive, and reproduce Bergh and Tijdeman's response
 when they stand in for the exact laminar functions."""
 
@@ -17,7 +17,7 @@ from pam import small_signal as ss
 from pam import tube_acoustics as ta
 
 ROOT = Path(__file__).resolve().parents[1]
-KERNELS = ROOT / "c_src" / "pam_kernels.c"
+KERNELS = ROOT / "c_src" / "pam" / "pam_kernels.c"
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
 
 
@@ -120,7 +120,7 @@ def test_accuracy_check_is_sharp():
 @pytest.mark.skipif(shutil.which("cc") is None, reason="no C compiler")
 def test_file_compiles_as_c99(tmp_path):
     subprocess.run(["cc", "-std=c99", "-Wall", "-Wextra", "-Wpedantic", "-Werror",
-                    "-fsyntax-only", "-I", str(ROOT / "c_src"), str(KERNELS)], check=True)
+                    "-fsyntax-only", "-I", str(KERNELS.parent), str(KERNELS)], check=True)
 
 
 @pytest.mark.skipif(shutil.which("clang-format") is None, reason="no clang-format")

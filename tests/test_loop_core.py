@@ -1,4 +1,4 @@
-"""The closed loop's units stepped in process (pam.loop_core, c_src/pam_loop.c): the
+"""The closed loop's units stepped in process (pam.loop_core, c_src/core/pam_loop.c): the
 numbers of the FMUs co-simulated by fmpy's SSP support, to the bit; a state that
 restores; bad values refused with a message that names them."""
 

@@ -38,7 +38,7 @@ FMI2_COSIMULATION = {
 
 # FMI 3.0: every function of its header, whatever the FMU supports
 FMI3_FUNCTIONS = {line.split()[2].rstrip(";")
-                  for line in (REPO / "c_src" / "fmi3Functions.h").read_text().splitlines()
+                  for line in (REPO / "c_src" / "fmi" / "fmi3Functions.h").read_text().splitlines()
                   if line.startswith("FMI3_Export ")}
 EXPORTS = {2: ("fmi2", FMI2_COSIMULATION), 3: ("fmi3", FMI3_FUNCTIONS)}
 

@@ -1,8 +1,8 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- pam3.fmu: pam.fmu's model as an FMI 3.0 co-simulation FMU. The same variables, value
-     references, causalities, units and defaults as modelDescription.xml (c_src/pam_variables.c),
+     references, causalities, units and defaults as modelDescription.xml (fmu/pam/pam_variables.c),
      in FMI 3.0's types; N_L and N_0 are structural parameters that size the profile arrays;
-     a step may return early at the next PWM edge or front arrival (c_src/pam_fmi3_binding.c). -->
+     a step may return early at the next PWM edge or front arrival (fmu/pam3/pam_fmi3_binding.c). -->
 <fmiModelDescription
   fmiVersion="3.0"
   modelName="pam"

@@ -10,9 +10,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_SOURCE_D
 
 add_executable(pam_driver driver.c host.c states.c forged.c state_layout.c)
 pam_harden(pam_driver)
-target_include_directories(pam_driver PRIVATE "${CMAKE_SOURCE_DIR}/c_src")
+# a master: the FMI headers and pam.fmu's value references (fmu/pam/pam_vr.h), no more
+target_include_directories(pam_driver PRIVATE "${CMAKE_SOURCE_DIR}/fmu/pam")
 target_compile_definitions(pam_driver PRIVATE PAM_GUID="${PAM_GUID}" PAM_SO="$<TARGET_FILE:pam>")
-target_link_libraries(pam_driver PRIVATE Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(pam_driver PRIVATE fmi_headers Threads::Threads ${CMAKE_DL_LIBS})
 add_dependencies(pam_driver pam)
 
 # ctest runs the driver's checks; the Python suite runs them too, with the sanitizer build.

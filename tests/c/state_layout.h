@@ -1,4 +1,4 @@
-/* The serialized form of an FMU state (c_src/fmi2_state.c, format version 2), as a
+/* The serialized form of an FMU state (c_src/glue/fmu_state.c, format version 2), as a
  * forger sees it: the test driver and the fuzz targets change fields of real states and
  * seal them again, so that what they test is the FMU's checks of the fields and not
  * its checksum. A 24-byte header (magic, version, uint64 total length, layout

@@ -63,6 +63,10 @@ typedef struct fmu_unit_class {
     void (*describe)(const void *unit, char *text, size_t len);
 } fmu_unit_class;
 
+/* The unit an FMI 2.0 binary is built with, for the FMI 2.0 glue: each FMU's binding
+ * defines it in its one *_fmu.c. */
+const fmu_unit_class *fmu_unit(void);
+
 /* The table operations, for any unit's table. */
 void fmu_table_defaults(const fmu_unit_class *cls, void *config);
 double fmu_table_get(const fmu_unit_class *cls, const void *config, int row);

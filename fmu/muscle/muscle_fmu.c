@@ -1,5 +1,4 @@
 /* muscle.fmu is the FMI glue with the muscle unit: the muscle, its load and its solver. */
-#include "fmi2_instance.h"
 #include "muscle_config.h"
 
 const fmu_unit_class *fmu_unit(void) { return &MUSCLE_UNIT; }

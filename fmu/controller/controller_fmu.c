@@ -1,5 +1,4 @@
 /* controller.fmu is the FMI glue with the controller unit: the sampled position law. */
 #include "controller_config.h"
-#include "fmi2_instance.h"
 
 const fmu_unit_class *fmu_unit(void) { return &CONTROLLER_UNIT; }

@@ -8,9 +8,6 @@
 #include "fmi2Functions.h"
 #include "fmu_glue.h"
 
-/* The unit an FMU binary is built with (each binary links one file that defines it). */
-const fmu_unit_class *fmu_unit(void);
-
 /* FMI 2.0 co-simulation states (section 4.2.4), one bit each so that a function's
  * rule is one mask. */
 enum {
