@@ -52,11 +52,6 @@ int pam_config_set(pam_config *config, int index, double value, char *msg, size_
     return fmu_table_set(&PAM_UNIT, config, index, value, msg, msg_len);
 }
 
-double pam_config_get(const pam_config *config, int index)
-{
-    return fmu_table_get(&PAM_UNIT, config, index);
-}
-
 int pam_config_check(const pam_config *config, char *msg, size_t msg_len)
 {
     if (!config) {

@@ -36,7 +36,6 @@ size_t pam_config_size(void);
 void pam_config_defaults(struct pam_config *config);
 /* 0 on success; otherwise writes a message naming the variable and value into msg. */
 int pam_config_set(struct pam_config *config, int index, double value, char *msg, size_t msg_len);
-double pam_config_get(const struct pam_config *config, int index);
 /* every value within its bounds, and the combinations: 0, or -1 with a message */
 int pam_config_check(const struct pam_config *config, char *msg, size_t msg_len);
 

@@ -79,12 +79,6 @@ double pam_orifice_eval(const pam_orifice *o, double pa, double pb, double *dQ_d
     return pam_orifice_flow_d(pa, pb, o->coefficient, o->k, o->dp_reg, dQ_dpa, dQ_dpb);
 }
 
-double pam_orifice_flow(double pa, double pb, double beta, double k, double dp_reg)
-{
-    double unused_a, unused_b;
-    return pam_orifice_flow_d(pa, pb, beta, k, dp_reg, &unused_a, &unused_b);
-}
-
 static const double RE_LAMINAR = 2300.0, RE_TURBULENT = 4000.0;
 
 /* above Re 2300 the air resistance coefficient printed after eq. 2 is Blasius' (reading 6) */
@@ -121,11 +115,4 @@ double pam_friction_loss_d(int reynolds, double lambda, double mu, double Lx, do
     *dF_dv = K * rho * fabs(v) * (lambda_re_re + 2.0 * lambda);
     *dF_dm = K * v * fabs(v) * (lambda_re_re + lambda) / Vx;
     return lambda * K * rho * v * fabs(v);
-}
-
-double pam_friction_loss(int reynolds, double lambda, double mu, double Lx, double Dx, double Vx,
-                         double mx, double v)
-{
-    double unused_v, unused_m;
-    return pam_friction_loss_d(reynolds, lambda, mu, Lx, Dx, Vx, mx, v, &unused_v, &unused_m);
 }
