@@ -1,3 +1,5 @@
+/* What the fuzz targets share (fuzz_common.h): the input read as choices, the logger,
+ * the forger of serialized FMU states. */
 #include "fuzz_common.h"
 
 #include <math.h>

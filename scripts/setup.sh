@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Sets up a fresh Debian 12 machine (as root, or a user with sudo for the apt step),
-# builds SUNDIALS from Debian's source package, pam.so, pam.dll and the combined
-# pam.fmu, and runs the main job: fmpy simulate with the FMU's defaults, to
-# out/default.csv and out/default.png.
+# builds SUNDIALS from Debian's source package, the project's four FMUs (pam.fmu,
+# pam3.fmu, muscle.fmu and controller.fmu, each with its linux64 and win64 binaries and
+# its sources) and the core library libpamcore, and runs the main job: fmpy simulate
+# with pam.fmu's defaults, to out/default.csv and out/default.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
@@ -42,10 +43,10 @@ fi
 echo "== Python: installing the pam package and its tools"
 .venv/bin/python -m pip install -q --disable-pip-version-check -e "python[test]"
 
-echo "== Build: pam.fmu (linux64 + win64 + sources) and the core library"
+echo "== Build: pam.fmu, pam3.fmu, muscle.fmu, controller.fmu (linux64 + win64 + sources), libpamcore"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$(nproc)" >/dev/null
-echo "   build/pam.fmu, build/libpamcore.so"
+echo "   build/pam.fmu, build/pam3.fmu, build/muscle.fmu, build/controller.fmu, build/libpamcore.so"
 
 echo "== Main job: fmpy simulate build/pam.fmu (defaults)"
 mkdir -p out

@@ -1,3 +1,5 @@
+/* The sampled position law of controller_law.h: its sampling grid, one sample, the duty
+ * in force between samples, and the checks of a restored law state. */
 #include "controller_law.h"
 
 #include <math.h>
@@ -8,8 +10,9 @@ static const double INDEX_LIMIT = 4e18;
 /* a sample index travels in an FMU state as a double: exact below 2^53 */
 static const double EXACT_INDEX = 9007199254740992.0;
 
-/* The controller links no SUNDIALS, so not cvode_solver.c's ode_time_tol: the same
- * allowance, so that both FMUs take the same instants for period starts. */
+/* The allowance of ode_time_tol (ode_system.h, which the controller, no system of
+ * ODEs, does not include), so that pam.fmu and controller.fmu take the same instants
+ * for period starts. */
 double controller_time_tol(double t) { return 1e-9 * fmax(1.0, fabs(t)); }
 
 void controller_start(controller_state *s, double t0)

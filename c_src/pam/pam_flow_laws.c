@@ -1,3 +1,5 @@
+/* The orifice laws (the paper's and ISO 6358's) and the pipe friction of
+ * pam_flow_laws.h, each with its partial derivatives for the analytic Jacobian. */
 #include "pam_flow_laws.h"
 
 #include <math.h>

@@ -19,7 +19,8 @@ double pam_orifice_flow_d(double pa, double pb, double beta, double k, double dp
 double pam_iso6358_flow_d(double pa, double pb, double K, double b, double dp_reg, double *dQ_dpa,
                           double *dQ_dpb);
 
-/* ISO 6358's reference atmosphere, and its gas constant's K for a gas at T. */
+/* ISO 6358's reference atmosphere, from which pam_geometry.c makes an orifice's
+ * K = C*rho0*sqrt(T0/T_S). */
 #define PAM_ISO_RHO0 1.185
 #define PAM_ISO_T0 293.15
 

@@ -1,3 +1,5 @@
+/* The geometry of pam_geometry.h, derived once from the parameters: areas, volumes,
+ * each orifice's law and coefficient, the initial masses. */
 #include "pam_geometry.h"
 
 #include <math.h>

@@ -1,3 +1,5 @@
+/* What every state layout of pam_layout.h shares: the choice of layout, the check of a
+ * physical state, and the flows through the supply and the bladder inlet orifices. */
 #include "pam_layout.h"
 
 #include <math.h>

@@ -1,3 +1,6 @@
+/* The model of pam_model.h: the start-up rule and the front times, the valve's
+ * intervals and the next discontinuity, the chosen layout's right-hand side, Jacobian
+ * and outputs, and the model as a system of ODEs for the solver (pam_model_ode). */
 #include "pam_model.h"
 
 #include <stdio.h>

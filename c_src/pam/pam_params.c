@@ -1,3 +1,5 @@
+/* The combinations of parameters that single bounds cannot express (pam_params.h):
+ * refused with a message naming the variables. */
 #include "pam_params.h"
 
 #include <stdio.h>

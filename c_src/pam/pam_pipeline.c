@@ -1,3 +1,5 @@
+/* The one-cell line of pam_pipeline.h: its momentum equation, and the pipeline's rows
+ * of the right-hand side and the Jacobian. */
 #include "pam_pipeline.h"
 
 #include "pam_flow_laws.h"

@@ -1,3 +1,6 @@
+/* The valve and its PWM drive of pam_valve.h: the latched duty, the edges and the
+ * ramps of a switching valve, the outlet pressure, and the check of a restored PWM
+ * state. */
 #include "pam_valve.h"
 
 #include <math.h>

@@ -1,3 +1,5 @@
+/* The wall's memory of pam_wall.h: the terms of the unsteady shear and of the heat
+ * exchange, and the shear memory's weights and rates at a Reynolds number. */
 #include "pam_wall.h"
 
 #include <math.h>

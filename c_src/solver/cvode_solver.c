@@ -1,3 +1,6 @@
+/* The CVODE wrapper of cvode_solver.h: CVODE in scaled variables, with the dense or
+ * banded Newton solver (BDF) or fixed-point iteration (Adams), stopped and restarted
+ * at every discontinuity the system announces. The only file that sees SUNDIALS. */
 #include "cvode_solver.h"
 
 #include <math.h>

@@ -1,7 +1,8 @@
 /* What the FMI glue asks of a simulation unit: its variables (one table, with each
  * value's place in the unit's one configuration block), its outputs, and a life cycle
  * of create, advance, read, save and restore. Every FMU of the project is the glue
- * linked with one unit, the one its fmu_unit() returns. Nothing here knows FMI's types. */
+ * linked with one unit, the one its fmu_unit() (FMI 2.0) or fmi3_unit() (FMI 3.0,
+ * fmi3_unit.h) returns. Nothing here knows FMI's types. */
 #ifndef FMU_UNIT_H
 #define FMU_UNIT_H
 

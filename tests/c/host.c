@@ -1,3 +1,5 @@
+/* The minimal FMI 2.0 master of host.h: pam.so loaded with dlopen, stepped and read
+ * through its fmi2* functions. */
 #define _POSIX_C_SOURCE 200809L
 #include "host.h"
 

@@ -1,3 +1,4 @@
+/* Seals a forged FMU state again (state_layout.h): its CRC-32 over the new bytes. */
 #include "state_layout.h"
 
 #include <stdint.h>
