@@ -1,3 +1,34 @@
+# The build of pam.fmu's C code: its layers, each folder a target; the four FMUs, each
+# with its linux64 binary, the win64 one of the cross build (cmake/win64.cmake) and its
+# sources; the core library for Python; the C tests; the sanitizer and fuzz builds on
+# request.
+#
+# The include rules. A folder's files may include the headers of their own folder and
+# of the folders its row names (with what those may include), and no other: its
+# target's include directories are exactly those, and the configure step names any file
+# that includes another (cmake/layers.cmake; tests/test_c_layers.py shows both at work).
+#
+#   folder            holds                                        may include
+#   c_src/fmi         the official FMI 2.0 and 3.0 headers         -
+#   c_src/ode         what the solver asks of a system of ODEs     -
+#   c_src/solver      the CVODE wrapper                            ode; SUNDIALS (it alone)
+#   c_src/unit        what the glue asks of a unit, its table ops  -
+#   c_src/glue        life cycle, values, FMU states of both FMIs  unit
+#   c_src/glue/fmi2   the FMI 2.0 functions                        glue, unit, fmi
+#   c_src/glue/fmi3   the FMI 3.0 functions                        glue, unit, fmi
+#   c_src/pam         pam's physics                                ode
+#   c_src/muscle      the muscle and its load                      ode
+#   c_src/controller  the sampled position law                     -
+#   fmu/pam           pam.fmu's binding: table, references, unit   unit, pam, solver, ode
+#   fmu/pam3          pam3.fmu's FMI 3.0 binding over pam.fmu's    fmu/pam and what it may
+#   fmu/muscle        muscle.fmu's binding                         unit, muscle, solver, ode
+#   fmu/controller    controller.fmu's binding                     unit, controller
+#   c_src/core        libpamcore (cffi) and the in-process loop    the three bindings and
+#                                                                  what they may
+#
+# So the physics sees no FMI, no glue and no SUNDIALS, the glue no physics, no solver and
+# no binding, and nothing but a binary links a binding's FMI 2.0 entry (*_fmu.c).
+
 cmake_minimum_required(VERSION 3.18)
 project(pam_fmu VERSION 0.2.0 LANGUAGES C)
 
@@ -80,30 +111,8 @@ function(pam_link_sundials target exports)
   pam_link_shared(${target} ${exports})
 endfunction()
 
-# The C code by layer (cmake/layers.cmake): each folder one target, whose files may
-# include the headers of their own folder and of the layers it uses (and of theirs), no
-# other; the compiler finds no other, and the configure step names any file that tries.
-#
-#   folder            holds                                        may include
-#   c_src/fmi         the official FMI 2.0 and 3.0 headers         -
-#   c_src/ode         what the solver asks of a system of ODEs     -
-#   c_src/solver      the CVODE wrapper                            ode; SUNDIALS (it alone)
-#   c_src/unit        what the glue asks of a unit, its table ops  -
-#   c_src/glue        life cycle, values, FMU states of both FMIs  unit
-#   c_src/glue/fmi2   the FMI 2.0 functions                        glue, unit, fmi
-#   c_src/glue/fmi3   the FMI 3.0 functions                        glue, unit, fmi
-#   c_src/pam         pam's physics                                ode
-#   c_src/muscle      the muscle and its load                      ode
-#   c_src/controller  the sampled position law                     -
-#   fmu/pam           pam.fmu's binding: table, references, unit   unit, pam, solver, ode
-#   fmu/pam3          pam3.fmu's FMI 3.0 binding over pam.fmu's    fmu/pam and what it may
-#   fmu/muscle        muscle.fmu's binding                         unit, muscle, solver, ode
-#   fmu/controller    controller.fmu's binding                     unit, controller
-#   c_src/core        libpamcore (cffi) and the in-process loop    the three bindings and
-#                                                                  what they may
-#
-# So the physics sees no FMI, no glue and no SUNDIALS, the glue no physics, no solver and
-# no binding, and nothing but a binary links a binding's FMI 2.0 entry (*_fmu.c).
+# The C code by layer: each folder one target (the rules: the table at the top of this
+# file; the mechanism: cmake/layers.cmake).
 include(cmake/layers.cmake)
 #         target              folder            uses, sources
 pam_layer(fmi_headers         c_src/fmi)
