@@ -10,8 +10,8 @@ from collections.abc import Hashable
 
 from toolkit import ADAMS, BDF, METHOD, References, Target, err, grid, md_table, timed
 
-from pam import core
-from pam.reference import simulate_reference
+from pam.engine import core
+from pam.model import simulate_reference
 
 WAVES = {1: "square", 2: "sine"}
 SOLVER_LADDER = [(BDF, 5), (BDF, 4), (BDF, 3), (ADAMS, 5), (ADAMS, 4), (ADAMS, 3),
@@ -137,7 +137,7 @@ def headline(study: dict, sp: dict) -> tuple[str, list[Target]]:
 
 def paper_cases(refs: References, reps: int) -> str:
     """Every paper case at rtol 1e-6, 0.5 s: the candidate defaults side by side."""
-    from pam.cases import PAPER_CASES
+    from pam.model import PAPER_CASES
     configs = ((BDF, 5), (ADAMS, 5), (ADAMS, 3))
     rows = []
     for case in sorted(PAPER_CASES):

@@ -3,7 +3,7 @@ side by side in one run:
 
     nice .venv/bin/python bench/loop_scan.py [--points 100] [--container-points 8]
 
-- periodic: the loops' orbits by shooting (pam.loop_periodic, the units in process) and
+- periodic: the loops' orbits by shooting (pam.loop.periodic, the units in process) and
   the paper's algorithm by shooting;
 - simulated, the units in process (--runner core): the whole 3 s experiment per run;
 - simulated through the container FMU (the default runner, what any FMI tool does): on
@@ -30,13 +30,19 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from periodic import cpu_task, machine, profiled  # noqa: E402
 
-from pam import loop_periodic  # noqa: E402
-from pam.cli.loop_scan import frequencies  # noqa: E402
-from pam.executor import Executor  # noqa: E402
-from pam.loop import run_point  # noqa: E402
-from pam.loop_metrics import FLOOR  # noqa: E402
-from pam.loop_scan import LINES, MODELS, loop_scan, scan_tasks  # noqa: E402
-from pam.loop_system import STEP, STOP_TIME  # noqa: E402
+from pam.engine import Executor  # noqa: E402
+from pam.loop import (  # noqa: E402
+    FLOOR,
+    LINES,
+    MODELS,
+    STEP,
+    STOP_TIME,
+    frequencies,
+    loop_scan,
+    run_point,
+    scan_tasks,
+)
+from pam.loop import periodic as loop_periodic  # noqa: E402
 from pam.regime import CHAIN_POINTS  # noqa: E402
 
 TARGET = 30.0  # s on 2 cores
@@ -70,7 +76,7 @@ def _profile(values: list[float]) -> str:
 
 def _agreement(per: object, sim: object) -> str:
     """Vibrations of the periodic scan against the simulated one, where both runs are
-    periodic and the vibration is above pam.loop_metrics' floor."""
+    periodic and the vibration is above pam.loop.metrics' floor."""
     worst, count, verdicts = 0.0, 0, 0
     for line in LINES:
         for model in MODELS:

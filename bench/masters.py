@@ -15,7 +15,7 @@ import numpy as np
 from core_study import WAVES, core_point, scipy_point
 from toolkit import BUILD, WORK, References, Target, err, have, md_table, sh, timed
 
-from pam import fmu
+from pam.engine import fmu
 
 FMU_GOAL = 200.0
 ADAMS_N1 = {"solver": 2, "max_order": 5, "rtol": 1e-6}

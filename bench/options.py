@@ -8,7 +8,7 @@ import time
 
 from toolkit import grid, md_table
 
-from pam import core
+from pam.engine import core
 
 N, T = 32, 0.5
 ISO = {"orifice_S": 2, "orifice_1": 2, "b_S": 0.3, "b_1": 0.3}

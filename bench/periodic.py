@@ -38,9 +38,9 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from periodic_methods import method_table  # noqa: E402
 
-from pam.executor import Executor  # noqa: E402
+from pam.engine import Executor  # noqa: E402
 from pam.regime import Chain, Job, Settings, chains, run_chain, run_job  # noqa: E402
-from pam.scan import scan, scan_pairs  # noqa: E402
+from pam.studies import scan, scan_pairs  # noqa: E402
 
 N_VALUES = [float(v) for v in np.linspace(5, 200, 200)]
 SQUARE: dict[str, float] = {}

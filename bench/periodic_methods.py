@@ -8,9 +8,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from pam.regime import Settings, blas
-from pam.regime.periodic import solve_chain
-from pam.regime.shooting import Options
+from pam.orbits import Options
+from pam.regime import Chain, Settings, timed_chain
 
 LAYOUTS = {  # name: (overrides, reduced state size)
     "Model 1, one cell": ({"model": 1}, 6),
@@ -28,9 +27,8 @@ def _chain(base: dict[str, float], values: np.ndarray, method: str
            ) -> tuple[float, float, int, float]:
     """(periods per warm point, ms per warm point, cold periods, largest multiplier)."""
     settings = replace(Settings(regime="periodic"), shooting=Options(method=method))
-    timings: list[float] = []
-    with blas.one_thread():
-        results = solve_chain([{**base, "n": float(v)} for v in values], settings, timings)
+    results, timings = timed_chain(Chain(tuple({**base, "n": float(v)} for v in values),
+                                         settings))
     warm = results[1:]
     return (float(np.mean([r.periods for r in warm])), 1e3 * float(np.mean(timings[1:])),
             results[0].periods, max(r.multiplier for r in results))

@@ -57,7 +57,9 @@ from toolkit import (
 SCAN_GOAL = 2.0
 SCAN_SCRIPT = """
 import sys, time, numpy as np
-from pam.scan import scan, Settings, Executor
+from pam.engine import Executor
+from pam.regime import Settings
+from pam.studies import scan
 base, workers = {"solver": 2.0} if sys.argv[1] == "adams" else {}, int(sys.argv[2])
 t0 = time.perf_counter()
 r = scan(base, "n", np.linspace(5.0, 200.0, 200), Settings(engine="cffi"),
@@ -71,7 +73,9 @@ print(dt, periodic, sim, bands, div, sep=";")
 """
 PROFILE_SCAN = """
 import cProfile, pstats, numpy as np
-from pam.scan import scan, Settings, Executor
+from pam.engine import Executor
+from pam.regime import Settings
+from pam.studies import scan
 prof = cProfile.Profile()
 prof.runcall(scan, {}, "n", np.linspace(5.0, 200.0, 200), Settings(engine="cffi"),
              Executor(workers=1, progress=False))

@@ -9,7 +9,7 @@ import numpy as np
 from core_study import WAVES, core_points, setting
 from toolkit import ADAMS, BDF, WORK, References, Target, md_table, run_core_lib
 
-from pam import core
+from pam.engine import core
 
 N, T = 32, 0.5
 SEG_GOAL, SEG_ERR = 20.0, 500.0
@@ -64,7 +64,7 @@ def segment_study(refs: References, reps: int) -> tuple[str, Target, dict]:
 
 TRACE_RUN = """
 import numpy as np
-from pam import core
+from pam.engine import core
 core.simulate({params}, np.array([0.0, {T}]), rtol=1e-6)
 """
 

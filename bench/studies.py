@@ -12,7 +12,7 @@ from toolkit import ADAMS, BDF, P_SUPPLY, ROOT, WORK, cmake_variant, md_table, r
 
 BAND_SCRIPT = """
 import time, numpy as np, statistics
-from pam import core
+from pam.engine import core
 t = np.linspace(0, {T}, {n})
 for N in {Ns}:
     p = {{"N_L": N, "N_0": N, "waveform": 2}}
@@ -42,7 +42,7 @@ def band_dense(reps: int) -> str:
 
 TRACE_SCRIPT = """
 import os, numpy as np
-from pam import core
+from pam.engine import core
 out, st = core.simulate({params}, np.array([0.0, {T}]), rtol={rtol})
 print(st.steps, st.err_test_fails)
 """
@@ -108,7 +108,7 @@ def classify(d: np.ndarray, wf: int, solver: int, order: int) -> list[object]:
 
 REG_SCRIPT = """
 import numpy as np
-from pam import core
+from pam.engine import core
 t = np.linspace(0, 0.5, 501)
 base = {{"model": 1, "waveform": {wf}}}
 ref = core.simulate(base | {{"dp_reg": 100.0}}, t, rtol=1e-10)[0]["p2"]

@@ -23,8 +23,8 @@ ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build"
 sys.path.insert(0, str(ROOT / "python"))
 
-from pam import core  # noqa: E402
-from pam.reference import simulate_reference  # noqa: E402
+from pam.engine import core  # noqa: E402
+from pam.model import simulate_reference  # noqa: E402
 
 # The prefix scripts/sundials.sh installs; a checkout without one (a worktree) names
 # another in the environment, as CMake itself reads it.
@@ -143,7 +143,7 @@ def cmake_variant(name: str, c_flags: str, target: str = "pamcore") -> Path:
 
 
 def run_core_lib(lib: Path, script: str, **env: str) -> str:
-    """A Python snippet in a process whose pam.core loads lib."""
+    """A Python snippet in a process whose pam.engine.core loads lib."""
     full = dict(os.environ, PAM_CORE_LIB=str(lib), PYTHONPATH=str(ROOT / "python"), **env)
     return sh([sys.executable, "-c", script], env=full)
 

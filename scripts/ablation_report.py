@@ -22,7 +22,7 @@ import doc_blocks  # noqa: E402
 from ablation_text import ablation_section, orifice_section  # noqa: E402
 from make_ablation import LABELS, LEVELS, WAVEFORMS, levels_for  # noqa: E402
 
-from pam.analysis import bands  # noqa: E402
+from pam.criteria import bands  # noqa: E402
 
 DOC = REPO / "docs" / "validation.md"
 COLORS = {"a": "C7", "b": "C0", "c": "C2", "d": "C1", "e": "C3"}

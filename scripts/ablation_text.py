@@ -19,7 +19,7 @@ from make_ablation import (
     levels_for,
 )
 
-from pam.analysis import MAX_DIVERGENCE, RepeatRule, bands
+from pam.criteria import MAX_DIVERGENCE, RepeatRule, bands
 
 K_AIR = 1.4
 P_A, P_SUPPLY = 0.098e6, 0.5e6  # the defaults

@@ -22,9 +22,9 @@ from make_ablation import (
 )
 from scipy import signal
 
-from pam.analysis import bands
-from pam.cases import PAPER_CASES
-from pam.scan import model_pair
+from pam.criteria import bands
+from pam.model import PAPER_CASES
+from pam.studies import model_pair
 
 
 def _medians(by_level: dict, key: str, lo: str, hi: str) -> str:
@@ -223,7 +223,8 @@ def words(found: dict, cases: dict, runs: dict, tables: dict[str, list[str]], re
         "Model 2 on the same parameters, each run brought to its periodic regime by "
         + _how(k["reached"], k["rule"]) + "; undesirable where "
         f"|divergence| > {k['max_divergence']:g} %, bands of consecutive undesirable "
-        "points), with pam.scan's engine (`scan_pairs`, `compare_many`, `ScanResult`) on "
+        "points), with pam.studies.scans's engine (`scan_pairs`, `compare_many`, "
+        "`ScanResult`) on "
         "2 worker processes:",
         "",
         *_early(k["reached"]),

@@ -71,18 +71,19 @@ def words(data: dict, tables: dict[str, list[str]]) -> list[str]:
     return [
         "## 10. Against Bergh and Tijdeman (1965): unsteady friction and wall heat",
         "",
-        "The system is Model 2 as `pam.small_signal.tube_case` builds it (`pam "
+        "The system is Model 2 as `pam.acoustics.small_signal.tube_case` builds it (`pam "
         "bergh-tijdeman` draws the same comparison for any geometry): the pipeline is the "
         "tube (`L`, `D_L`, `N_L` segments), the lumped bladder the end volume (a cylinder as "
         "long as it is wide, `L0` = `D0`), both orifices transparent (`d` = `d1` = 0.1 m, "
         "`zeta` = `zeta1` = 1), every pressure at `p_init`, the gas the FMU's air. The "
         "response is p2/p12, the volume's pressure over the tube's inlet node, from the "
-        "core's analytic Jacobian (`pam.small_signal`); the inlet orifice drops out of it. "
+        "core's analytic Jacobian (`pam.acoustics.small_signal`); the inlet orifice drops "
+        "out of it. "
         "The reference is Bergh and Tijdeman's formula with the exact laminar tube "
         "(Womersley's momentum impedance, radial heat conduction to an isothermal wall, "
         "Pr = 0.71) ending in a volume that conducts heat as a long cylinder of the "
         "bladder's radius `D0`/2, which is what `capacitance` = 3 makes of the lumped "
-        "bladder (`pam.bergh_tijdeman`, tested against its limits in "
+        "bladder (`pam.acoustics.bergh_tijdeman`, tested against its limits in "
         "tests/test_bergh_tijdeman.py). Band: 1200 evenly spaced frequencies up to 1.1 "
         "times the third inviscid adiabatic resonance. rms: of |H|/|H_ref| − 1 over the "
         "band. Peaks: the reference's three lowest local maxima, each refined, matched with "
@@ -132,7 +133,8 @@ def words(data: dict, tables: dict[str, list[str]]) -> list[str]:
         "'kernels' is Bergh and Tijdeman's formula with the core's fitted sums of "
         "exponentials (c_src/pam_kernels.c) in place of the exact functions: no grid, no "
         "time stepping. 'Closed volume' is the exact formula with a closed cylinder as long "
-        "as it is wide, whose end caps conduct too (`pam.bergh_tijdeman.closed_cylinder`), "
+        "as it is wide, whose end caps conduct too "
+        "(`pam.acoustics.bergh_tijdeman.closed_cylinder`), "
         "against the long cylinder that both the core and the reference above take.",
         "",
         *tables["decomposition"],
@@ -187,7 +189,7 @@ def words(data: dict, tables: dict[str, list[str]]) -> list[str]:
         "### The time domain, through pam.fmu",
         "",
         f"The same configurations run by {engine} "
-        "(`pam.tube_response.sine_run`): the sine valve pressure of eq. 30 between "
+        "(`pam.acoustics.tube_response.sine_run`): the sine valve pressure of eq. 30 between "
         "`p_A` = p_m − delta and `p_supply` = p_m + delta, `p_init` = p_m (pS = p_m − delta "
         "cos 2 pi n t, from rest), `n` the frequency, rtol 1e-8, 64 communication points a "
         "period; windows of W ≥ 4 periods (and ≥ 0.05 s) until two in a row agree to 1e-4; "

@@ -2,8 +2,8 @@
 c_src/pam_kernels.c.
 
 Each kernel is fitted, for M = 1, 2, ... terms, to the exact laminar result of
-pam.tube_acoustics, and the smallest M that meets TARGET in both error measures over
-the band is kept. ZIELKE and STOKES are fitted together, with one set of rates and
+pam.acoustics.laminar_tube, and the smallest M that meets TARGET in both error measures
+over the band is kept. ZIELKE and STOKES are fitted together, with one set of rates and
 weights of their own, because the C core (pam_wall.c) keeps a segment's shear states
 when its flow turns turbulent: it blends the weights and raises the shared rates by
 1/C*; their M is the smallest at which both meet the target.
@@ -57,7 +57,7 @@ from scipy import optimize  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "python"))  # runnable without PYTHONPATH too
 
-from pam import tube_acoustics as ta  # noqa: E402 (after the sys.path insert)
+from pam.acoustics import laminar_tube as ta  # noqa: E402 (after the sys.path insert)
 
 OUTPUT = ROOT / "c_src" / "pam_kernels.c"
 TARGET = 0.01  # maximum relative error of both measures over the band

@@ -36,14 +36,19 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
 
-from pam import core, params  # noqa: E402
-from pam.analysis import Comparison, Periodic, RepeatRule  # noqa: E402
-from pam.cases import PAPER_CASES  # noqa: E402
-from pam.executor import Executor, map_ordered  # noqa: E402
-from pam.regime import Settings, shooting  # noqa: E402
-from pam.regime.long_run import LongJob, run_long  # noqa: E402
-from pam.scan import ScanResult, Sides, compare_many, model_pair, scan_pairs  # noqa: E402
-from pam.tables import write_columns  # noqa: E402
+from pam.criteria import Comparison, Periodic, RepeatRule  # noqa: E402
+from pam.engine import Executor, core, map_ordered, params  # noqa: E402
+from pam.model import PAPER_CASES  # noqa: E402
+from pam.orbits import Options  # noqa: E402
+from pam.regime import LongJob, Settings, run_long  # noqa: E402
+from pam.studies import (  # noqa: E402
+    ScanResult,
+    Sides,
+    compare_many,
+    model_pair,
+    scan_pairs,
+    write_columns,
+)
 
 OUT = REPO / "docs" / "figures" / "ablation"
 WAVEFORMS = {"sine": 2, "square": 1}
@@ -202,7 +207,7 @@ def settings_for(regime: str) -> Settings:
     if regime != "periodic":
         return Settings(regime=regime)
     return Settings(regime=regime, rule=RepeatRule(min_time=COLD_START),
-                    shooting=shooting.Options(subharmonics=1))
+                    shooting=Options(subharmonics=1))
 
 
 def _no_orbit(side: Periodic) -> bool:

@@ -39,11 +39,11 @@ sys.path.insert(0, str(REPO / "python"))
 
 import fit_kernels  # noqa: E402
 
-from pam import bergh_tijdeman as bt  # noqa: E402
-from pam import small_signal as ss  # noqa: E402
-from pam import tube_acoustics as ta  # noqa: E402
-from pam import tube_response as tr  # noqa: E402
-from pam.tables import write_columns  # noqa: E402
+from pam.acoustics import bergh_tijdeman as bt  # noqa: E402
+from pam.acoustics import laminar_tube as ta  # noqa: E402
+from pam.acoustics import small_signal as ss  # noqa: E402
+from pam.acoustics import tube_response as tr  # noqa: E402
+from pam.studies import write_columns  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "bergh_tijdeman"
 RESULTS = OUT / "results.json"

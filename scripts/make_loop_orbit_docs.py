@@ -28,13 +28,19 @@ sys.path.insert(0, str(REPO / "scripts"))
 import doc_blocks  # noqa: E402
 
 from pam.cli import main as pam  # noqa: E402
-from pam.executor import Executor, map_ordered  # noqa: E402
-from pam.loop import Task  # noqa: E402
-from pam.loop_metrics import FLOOR  # noqa: E402
-from pam.loop_periodic import RTOL, TRANSIENT, long_job  # noqa: E402
-from pam.loop_scan import LINES, MODELS, scan_configs  # noqa: E402
-from pam.loop_system import STEP  # noqa: E402
-from pam.tables import write_columns  # noqa: E402
+from pam.engine import Executor, map_ordered  # noqa: E402
+from pam.loop import (  # noqa: E402
+    FLOOR,
+    LINES,
+    MODELS,
+    RTOL,
+    STEP,
+    TRANSIENT,
+    Task,
+    long_job,
+    scan_configs,
+)
+from pam.studies import write_columns  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "closed_loop_periodic"
 SIMULATED = REPO / "docs" / "figures" / "closed_loop" / "loop_scan.csv"
@@ -111,7 +117,7 @@ def render() -> str:
     text = [
         "## 10. The positioning point by shooting: `pam loop-scan --regime periodic`", "",
         "The scan of section 5 again, each loop's positioning point now the periodic orbit "
-        "of the loop's PWM period map (pam.regime.loop_map: pam.fmu's, muscle.fmu's and "
+        "of the loop's PWM period map (pam.loop.period_map: pam.fmu's, muscle.fmu's and "
         "controller.fmu's units stepped in one process by the runners' scheme, which "
         "gives fmpy's SSP support's numbers to the bit), solved for by shooting from "
         f"{TRANSIENT:g} s simulated from rest or from the neighbouring frequency's orbit, "
@@ -128,7 +134,7 @@ def render() -> str:
         f"{results['scan_wall_s']:.0f} s (section 5 states its simulated scan's through the "
         f"container FMU), the {LONG:g} s reference runs {results['long_wall_s']:.0f} s.",
         f"- Vibrations against the {LONG:g} s runs, where both are periodic and the "
-        f"vibration is above pam.loop_metrics' {1e6 * FLOOR:g} um floor: largest "
+        f"vibration is above pam.loop.metrics' {1e6 * FLOOR:g} um floor: largest "
         f"difference {100 * worst:.2f} % over {count} runs. {notes} orbits are reported "
         "not periodic (the reason is in the run's note: an unstable orbit or none found).",
         f"- The paper's algorithm by shooting flags as the simulated one does at "

@@ -31,14 +31,12 @@ sys.path.insert(0, str(REPO / "scripts"))
 
 from periodic_report import render  # noqa: E402
 
-from pam.analysis import Comparison  # noqa: E402
-from pam.cases import PAPER_CASES  # noqa: E402
 from pam.cli import main as pam  # noqa: E402
-from pam.executor import Executor  # noqa: E402
-from pam.regime import Settings  # noqa: E402
-from pam.regime.long_run import LONG, long_comparisons  # noqa: E402
-from pam.scan import compare_many, model_pair, scan_pairs  # noqa: E402
-from pam.tables import write_columns  # noqa: E402
+from pam.criteria import Comparison  # noqa: E402
+from pam.engine import Executor  # noqa: E402
+from pam.model import PAPER_CASES  # noqa: E402
+from pam.regime import LONG, Settings, long_comparisons  # noqa: E402
+from pam.studies import compare_many, model_pair, scan_pairs, write_columns  # noqa: E402
 
 FIGURES = REPO / "docs" / "figures"
 OUT = FIGURES / "periodic"
@@ -160,7 +158,7 @@ def against_simulated() -> dict[str, dict[str, object]]:
     """Each periodic scan against the simulated one of docs/reproduction.md beside it
     (the same parameters and tolerances): amplitudes, verdicts, flags; and where they
     differ by more than the rule's 0.5 %, a 10 s run says which is right."""
-    from pam.regime.long_run import last_period
+    from pam.regime import last_period
 
     out = {}
     for mine, theirs in PAIRED.items():
@@ -194,8 +192,7 @@ def against_simulated() -> dict[str, dict[str, object]]:
 
 def early_stops() -> dict[str, dict[str, float]]:
     """The simulated rule, shooting and a 10 s run where the rule stops too early."""
-    from pam.regime import find
-    from pam.regime.long_run import last_period
+    from pam.regime import find, last_period
 
     out = {}
     for name, config in EARLY.items():

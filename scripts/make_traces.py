@@ -1,6 +1,6 @@
 """Regenerate the regression traces in tests/data/ from the scipy reference.
 
-One CSV per (paper case, model, waveform): every case of pam.cases for Model 1 and
+One CSV per (paper case, model, waveform): every case of pam.model.cases for Model 1 and
 Model 2, with its sine waveform and with the square waveform (duty 0.5).
 t = 0..0.5 s on a 1e-3 s grid; columns time,p2,F2; '#' header lines carry
 the provenance. Read back with numpy.loadtxt(path, delimiter=",").
@@ -28,7 +28,7 @@ WAVEFORM_NAMES = {1: "square", 2: "sine", 3: "direct"}
 
 def runs() -> list[tuple[str, dict[str, float]]]:
     """(file stem, parameter overrides) for every trace."""
-    from pam.cases import PAPER_CASES  # after the sys.path insert above
+    from pam.model import PAPER_CASES  # after the sys.path insert above
 
     out = []
     for case, over in PAPER_CASES.items():
@@ -44,7 +44,7 @@ def runs() -> list[tuple[str, dict[str, float]]]:
 def header(stem: str, full: dict[str, float]) -> str:
     lines = [
         f"regression trace {stem}",
-        (f"generator: pam.reference.simulate_reference, scipy.integrate.solve_ivp "
+        (f"generator: pam.model.reference.simulate_reference, scipy.integrate.solve_ivp "
          f"method={METHOD}, rtol={RTOL:g}, atol=rtol*nominal per state "
          "(1e5 Pa pressures, 1 m/s velocities, initial value masses), "
          "restarted at every docs/model.md section 8 breakpoint"),
@@ -59,7 +59,7 @@ def header(stem: str, full: dict[str, float]) -> str:
 
 
 def main(argv: list[str]) -> int:
-    from pam.reference import full_params, simulate_reference
+    from pam.model import full_params, simulate_reference
 
     out_dir = Path(argv[1]) if len(argv) > 1 else ROOT / "tests" / "data"
     out_dir.mkdir(parents=True, exist_ok=True)

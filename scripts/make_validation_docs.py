@@ -25,16 +25,13 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "python"))
 
-from pam import core, params, profile  # noqa: E402
-from pam import line_modes as M  # noqa: E402
-from pam import validation as V  # noqa: E402
-from pam.analysis import Comparison, RepeatRule  # noqa: E402
-from pam.cases import PAPER_CASES  # noqa: E402
-from pam.executor import Executor, map_ordered  # noqa: E402
-from pam.paths import core_library  # noqa: E402
+from pam.acoustics import line_modes as M  # noqa: E402
+from pam.criteria import Comparison, RepeatRule  # noqa: E402
+from pam.engine import Executor, core, core_library, map_ordered, params  # noqa: E402
+from pam.model import PAPER_CASES  # noqa: E402
 from pam.regime import Job, Settings, timed_job  # noqa: E402
-from pam.scan import MapResult, compare_many  # noqa: E402
-from pam.tables import write_columns  # noqa: E402
+from pam.studies import MapResult, compare_many, profile, write_columns  # noqa: E402
+from pam.studies import validation as V  # noqa: E402
 
 OUT = REPO / "docs" / "figures" / "validation"
 RESULTS = OUT / "results.json"

@@ -1,4 +1,4 @@
-"""Packs the closed loop: build/loop.ssp (SystemStructure.ssd of pam.loop_system and the
+"""Packs the closed loop: build/loop.ssp (SystemStructure.ssd of pam.loop.system and the
 three FMUs the package ships, or the $PAM_FMU, $PAM_MUSCLE_FMU, $PAM_CONTROLLER_FMU
 overrides) and build/loop.fmu, the same system as one container FMU made by fmpy from
 that SSD, which any FMI 2.0 co-simulation tool imports as one unit.
@@ -12,9 +12,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from pam.loop import Task, check
-from pam.loop_runners import build_container
-from pam.loop_system import STEP, STOP_TIME, LoopError, pack, parse_sets
+from pam.loop import STEP, STOP_TIME, LoopError, Task, build_container, check, pack, parse_sets
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -91,7 +91,7 @@ def render(results: Mapping) -> str:
         "the transient until a period repeats: it solves x = Phi_T(x) for the state x at a "
         "PWM period start, Phi_T being one period T = 1/n integrated by the C core "
         "(`python/pam/regime/periodic.py`, on the numerics of "
-        "`python/pam/regime/shooting.py` and the core's period map "
+        "`python/pam/orbits/shooting.py` and the core's period map "
         "`python/pam/regime/core_map.py`). The amplitude is then the orbit's peak to peak "
         "sampled as a simulated period is; the output records the regime, the residual "
         "||Phi_T(x) - x|| (in units of 1e5 Pa and 1 m/s, its largest component) and the "
@@ -184,9 +184,9 @@ def render(results: Mapping) -> str:
         "## The closed loop",
         "",
         "`pam loop-scan --regime periodic` solves for the closed loop's positioning point "
-        "the same way, on the loop's own PWM period map (`python/pam/regime/loop_map.py`): "
+        "the same way, on the loop's own PWM period map (`python/pam/loop/period_map.py`): "
         "pam.fmu's, muscle.fmu's and controller.fmu's units stepped in one process by the "
-        "co-simulation runners' scheme (`c_src/pam_loop.c`, `python/pam/loop_core.py`), "
+        "co-simulation runners' scheme (`c_src/pam_loop.c`, `python/pam/loop/in_process.py`), "
         "whose state at a period start, the three units' and the values passed between "
         "them, is the map's: pam's state reduced as above, the muscle's lift and "
         "velocity (scaled by 0.1 mm and 1 mm/s), the values passed and the controller's "

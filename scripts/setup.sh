@@ -50,5 +50,5 @@ echo "   build/pam.fmu, build/libpamcore.so"
 echo "== Main job: fmpy simulate build/pam.fmu (defaults)"
 mkdir -p out
 .venv/bin/fmpy simulate build/pam.fmu --output-variables pS p2 F2 --output-file out/default.csv
-.venv/bin/python -m pam.csvplot out/default.csv out/default.png
+.venv/bin/python -m pam.studies.csvplot out/default.csv out/default.png
 echo "   out/default.csv, out/default.png"

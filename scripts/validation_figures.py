@@ -21,7 +21,7 @@ from make_validation_docs import (  # noqa: E402
     OUT,
 )
 
-from pam import plots  # noqa: E402
+from pam.studies import plots  # noqa: E402
 
 
 def figures(data: dict) -> None:

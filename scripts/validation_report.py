@@ -32,11 +32,12 @@ from validation_tables import (  # noqa: E402
     series,
 )
 
-from pam import line_modes as M  # noqa: E402
-from pam import params, regime  # noqa: E402
-from pam import validation as V  # noqa: E402
-from pam.cases import PAPER_CASES  # noqa: E402
+from pam import regime  # noqa: E402
+from pam.acoustics import line_modes as M  # noqa: E402
+from pam.engine import params  # noqa: E402
+from pam.model import PAPER_CASES  # noqa: E402
 from pam.regime import Settings  # noqa: E402
+from pam.studies import validation as V  # noqa: E402
 
 
 def render(data: dict) -> str:
@@ -120,7 +121,7 @@ def render(data: dict) -> str:
         "## 1. Lossless resonance",
         "",
         "A closed-end line fed at imposed pressure is built from the model's own parts "
-        "(`pam.validation.lossless_line`), so that nothing but the line is tested:",
+        "(`pam.studies.validation.lossless_line`), so that nothing but the line is tested:",
         "",
         "- **pipeline**: Model 2's pipeline. The valve pressure is constant (waveform 3) and "
         "enters through a supply orifice of d = 0.1 m, zeta = 1. Near zero pressure "
@@ -180,7 +181,7 @@ def render(data: dict) -> str:
         "(Model 1: N_L = N_0 = N; Model 2: N_L = N). fig7 compares the force F2 = f0 p2, "
         "whose amplitude is f0 times that of p2: the same convergence.",
         "",
-        "This is the rule of every `pam` subcommand and of the CI test (pam.analysis."
+        "This is the rule of every `pam` subcommand and of the CI test (pam.criteria."
         f"RepeatRule, by default within {100 * CI_RULE.rel_change:g} % on 64 samples a "
         f"period), here tightened to {100 * DOC_RULE.rel_change:g} % on "
         f"{DOC_RULE.samples}. It compares whole periods sample by sample, so a run whose "
@@ -260,7 +261,8 @@ def render(data: dict) -> str:
         f"geometric, {MAP_N[0]:g} to {MAP_N[-1]:g} Hz) and the bladder length L0 "
         f"({len(MAP_L0)} values, {MAP_L0[0]:g} to {MAP_L0[-1]:g} m), default pipeline "
         "(L = 2 m, D_L = 0.01 m), sine valve pressure, isothermal; "
-        f"{len(MAP_N) * len(MAP_L0)} points per map, run with pam.scan's machinery and "
+        f"{len(MAP_N) * len(MAP_L0)} points per map, run with pam.studies.scans's machinery "
+        "and "
         "the default periodic rule of every subcommand (a whole period repeating to "
         f"{100 * CI_RULE.rel_change:g} % on 64 samples). Left, the paper's algorithm with "
         "its own models; right, the converged "

@@ -15,9 +15,9 @@ sys.path.insert(0, str(REPO / "python"))
 
 from make_validation_docs import CASES, MAP_N, N_EXTRA, N_LIST  # noqa: E402
 
-from pam import validation as V  # noqa: E402
-from pam.analysis import divergence  # noqa: E402
-from pam.cases import PAPER_CASES, PAPER_DIVERGENCE  # noqa: E402
+from pam.criteria import divergence  # noqa: E402
+from pam.model import PAPER_CASES, PAPER_DIVERGENCE  # noqa: E402
+from pam.studies import validation as V  # noqa: E402
 
 
 def kpa(value: float) -> str:

@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 from fmpy import extract, read_model_description
 
-from pam.paths import fmu_path
+from pam.engine import fmu_path
 
 
 @pytest.fixture(scope="session")

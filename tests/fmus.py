@@ -19,7 +19,7 @@ from checkout import BUILD as DEFAULT_BUILD
 from checkout import REPO
 from fmpy import extract
 
-from pam.paths import fmu3_path, fmu_path, loop_fmu_path
+from pam.engine import fmu3_path, fmu_path, loop_fmu_path
 
 # relative to the checkout, so that a child process in tests/ finds the same tree
 BUILD = REPO / os.environ.get("PAM_BUILD_DIR", DEFAULT_BUILD)

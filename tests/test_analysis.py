@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from pam.analysis import (
+from pam.criteria import (
     Comparison,
     Periodic,
     Repeating,

@@ -1,5 +1,5 @@
-"""pam.bergh_tijdeman against its limits and two classical results, and the C core's
-small-signal response (pam.small_signal) against it.
+"""pam.acoustics.bergh_tijdeman against its limits and two classical results, and the C
+core's small-signal response (pam.acoustics.small_signal) against it.
 
 What is checked, and what is not. Bergh and Tijdeman's (1965) own figures and
 measurements are not available here, so no point of them is reproduced. Checked:
@@ -24,10 +24,10 @@ measurements are not available here, so no point of them is reproduced. Checked:
 import numpy as np
 import pytest
 
-from pam import bergh_tijdeman as bt
-from pam import core
-from pam import small_signal as ss
-from pam import tube_acoustics as ta
+from pam.acoustics import bergh_tijdeman as bt
+from pam.acoustics import laminar_tube as ta
+from pam.acoustics import small_signal as ss
+from pam.engine import core
 
 GAS = bt.Gas()
 LENGTH, RADIUS = 1.0, 0.75e-3

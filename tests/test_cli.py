@@ -8,10 +8,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import pam.plots
+import pam.studies.plots
 from pam import __version__
-from pam.cases import PAPER_CASES, PAPER_DIVERGENCE
 from pam.cli import COMMANDS, main
+from pam.model import PAPER_CASES, PAPER_DIVERGENCE
 
 PAM = [sys.executable, "-m", "pam.cli"]
 NAMES = [command.NAME for command in COMMANDS]
@@ -194,7 +194,7 @@ def test_a_failure_while_running_leaves_no_partial_output(tmp_path, capsys, monk
     def broken(*args, **kwargs):
         raise RuntimeError("the plot failed")
 
-    monkeypatch.setattr(pam.plots, "compare", broken)
+    monkeypatch.setattr(pam.studies.plots, "compare", broken)
     out = tmp_path / "deep" / "out"
     assert main(["compare", "--set", "n=100", "--out", str(out)]) == 1
     err = capsys.readouterr().err
@@ -271,11 +271,11 @@ def test_a_missing_fmu_is_named_with_how_to_build_it(tmp_path, capsys, monkeypat
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "nowhere.fmu: no such file" in err
     monkeypatch.delenv("PAM_FMU")
-    import pam.paths
+    import pam.engine.native
 
-    monkeypatch.setattr(pam.paths, "_packaged", lambda name: tmp_path / name)
-    with pytest.raises(pam.paths.MissingNativeFile) as missing:
-        pam.paths.fmu_path()
+    monkeypatch.setattr(pam.engine.native, "_packaged", lambda name: tmp_path / name)
+    with pytest.raises(pam.engine.native.MissingNativeFile) as missing:
+        pam.engine.native.fmu_path()
     assert "pam.fmu is missing" in str(missing.value)
     assert "cmake --build build" in str(missing.value) and "$PAM_FMU" in str(missing.value)
     assert leftovers(tmp_path) == []
@@ -284,14 +284,14 @@ def test_a_missing_fmu_is_named_with_how_to_build_it(tmp_path, capsys, monkeypat
 def test_the_environment_overrides_the_packaged_fmu(tmp_path, monkeypatch):
     import shutil
 
-    import pam.paths
+    import pam.engine.native
 
     copy = tmp_path / "other.fmu"
-    shutil.copy(pam.paths.fmu_path(), copy)
+    shutil.copy(pam.engine.native.fmu_path(), copy)
     monkeypatch.setenv("PAM_FMU", str(copy))
-    assert pam.paths.fmu_path() == copy
+    assert pam.engine.native.fmu_path() == copy
     monkeypatch.delenv("PAM_FMU")
-    assert pam.paths.fmu_path().parent.name == "_native"
+    assert pam.engine.native.fmu_path().parent.name == "_native"
 
 
 # Run in the installed copy: which pam modules and native files the process used
@@ -346,40 +346,3 @@ def test_an_installed_copy_runs_from_anywhere(tmp_path):
     script = subprocess.run([str(site / "bin" / "pam"), "--version"], env=env, cwd=elsewhere,
                             capture_output=True, text=True, check=True)
     assert script.stdout.strip() == f"pam {__version__}"
-
-
-LAYERS = [{"reference", "analysis", "cases", "tables", "executor", "paths", "csvplot",
-           "tube_acoustics", "muscle", "line_modes"},
-          {"core", "fmu", "bergh_tijdeman", "loop_reference", "loop_metrics", "loop_system"},
-          {"params", "small_signal", "loop_core"}, {"steppers", "loop_runners"}, {"regime"},
-          {"scan", "compare", "validation", "profile", "plots", "tube_response", "loop_plots"},
-          {"reproduce", "loop"}, {"loop_periodic"}, {"loop_scan"}, {"cli"}]
-
-
-def _pam_imports(path: Path) -> list[str]:
-    """The pam modules `path` imports, as 'pam.x' or 'pam.x.y'."""
-    names = []
-    for node in ast.walk(ast.parse(path.read_text())):
-        if isinstance(node, ast.Import):
-            names += [a.name for a in node.names]
-        elif isinstance(node, ast.ImportFrom) and node.module:
-            names += [f"{node.module}.{a.name}" for a in node.names]
-    return [name for name in names if name.split(".")[0] == "pam"]
-
-
-def test_modules_import_only_the_layers_above_them():
-    """The layers of pam/__init__.py's docstring, as the imports of the modules named
-    there have them."""
-    import pam
-
-    root = Path(pam.__file__).parent
-    layer = {name: i for i, names in enumerate(LAYERS) for name in names}
-    for own, i in layer.items():
-        path = root / f"{own}.py"
-        files = [path] if path.is_file() else sorted((root / own).rglob("*.py"))
-        assert files, f"{own} is in a layer but not in the package"
-        for file in files:
-            for name in _pam_imports(file):
-                target = name.split(".")[1]
-                if target not in ("__version__", own):
-                    assert layer.get(target, len(LAYERS)) < i, f"{file.name} imports {name}"

@@ -1,7 +1,6 @@
 """`pam loop` and `pam loop-scan` end to end, the rejection of bad input in one line,
 and the closed loop's modules in the harness's layers."""
 
-import ast
 import subprocess
 import sys
 from pathlib import Path
@@ -9,7 +8,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy.util import read_csv
-from test_cli import LAYERS
 
 from pam.cli import COMMANDS, main
 
@@ -170,9 +168,8 @@ def test_loop_scan_solves_for_the_loops_orbits(tmp_path, capsys):
 def test_the_loops_orbits_on_dask_are_the_local_ones():
     from dask.distributed import LocalCluster
 
-    from pam.executor import Executor
-    from pam.loop_scan import loop_scan
-    from pam.loop_system import STEP, STOP_TIME
+    from pam.engine import Executor
+    from pam.loop import STEP, STOP_TIME, loop_scan
 
     values = [50.0, 100.0]
     local = loop_scan({}, values, STOP_TIME, STEP, Executor(1, progress=False),
@@ -193,36 +190,6 @@ def test_pam_loop_runs_the_units_in_process(tmp_path):
     core, ssp = (read_csv(str(tmp_path / name / "loop.csv")) for name in ("core", "ssp"))
     # fmpy's SSP support on libcosim's clock against the container's: the solvers' error
     assert np.abs(core["x"] - ssp["x"]).max() < 2e-6 and core["x"][-1] > 0.01
-
-
-# the closed loop's modules, in the layers tests/test_cli.py states for the package
-OWN = ("muscle", "loop_reference", "loop_metrics", "loop_system", "loop_runners", "loop",
-       "loop_plots", "loop_core", "loop_periodic", "loop_scan")
-
-
-def test_the_loop_modules_import_only_the_layers_above_them():
-    import pam
-
-    root = Path(pam.__file__).parent
-    layer = {name: i for i, names in enumerate(LAYERS) for name in names}
-    docstring = " ".join(pam.__doc__.split())
-    files = [root / f"{name}.py" for name in OWN]
-    files += [root / "cli" / "loop.py", root / "cli" / "loop_scan.py"]
-    for path in files:
-        own = "cli" if path.parent.name == "cli" else path.stem
-        assert own == "cli" or f"{own} (" in docstring, f"{own} is not in pam's layers"
-        for node in ast.walk(ast.parse(path.read_text())):
-            names = []
-            if isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module:
-                names = [f"{node.module}.{a.name}" for a in node.names]
-            for name in names:
-                parts = name.split(".")
-                if parts[0] != "pam" or parts[1] in ("__version__", own):
-                    continue
-                assert layer.get(parts[1], len(LAYERS)) < layer[own], \
-                    f"{path.name} imports {name}"
 
 
 @pytest.mark.slow

@@ -5,7 +5,7 @@ the regularisation band, laminar, blended and turbulent friction."""
 import numpy as np
 import pytest
 
-from pam import core
+from pam.engine import core
 
 STATES_M1 = {  # [v, v0, p12, p22, p1, p2, mL, m]
     "filling": [20.0, 5.0, 3.0e5, 2.0e5, 1.5e5, 1.2e5, 3.5e-4, 2.0e-4],

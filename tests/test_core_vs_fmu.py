@@ -4,8 +4,8 @@ agree to 1e-9 relative (in practice to the last bit)."""
 import numpy as np
 import pytest
 
-from pam import core, fmu
-from pam.cases import PAPER_CASES
+from pam.engine import core, fmu
+from pam.model import PAPER_CASES
 
 OUTPUTS = ("p2", "F2", "pS", "p12", "v", "mL")
 

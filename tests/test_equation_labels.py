@@ -1,7 +1,7 @@
 """The equation labels of the code against docs/model.md.
 
 Section 16 of docs/model.md maps each of the paper's equations to the C files and
-functions that implement it and to the function of python/pam/reference.py that
+functions that implement it and to the function of python/pam/model/reference.py that
 implements it independently. The checks:
 
 - every file the table names defines every function named with it, and cites the
@@ -34,7 +34,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 DOC = "docs/model.md"
 C_DIR = "c_src"
-REF = "python/pam/reference.py"
+REF = "python/pam/model/reference.py"
 REF_KEY = "reference.py"
 # the equations the table must map, at least
 REQUIRED = {2, 4, 5, 12, 13, 18, *range(20, 33)}

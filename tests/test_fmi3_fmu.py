@@ -1,8 +1,8 @@
 """pam3.fmu, the FMI 3.0 co-simulation FMU of the same core as pam.fmu: fmpy validates it
 and runs its default experiment; on the same communication grid its p2 and F2 equal
 pam.fmu's; its profile arrays, sized by the structural parameters N_L and N_0 and read
-through fmpy's fmi3GetFloat64, are the core's profile (pam.core.Run.profile) and state
-vector; a step with early return allowed comes back at every PWM edge and front
+through fmpy's fmi3GetFloat64, are the core's profile (pam.engine.core.Run.profile) and
+state vector; a step with early return allowed comes back at every PWM edge and front
 arrival, with the values the core has there."""
 
 import ctypes
@@ -19,8 +19,8 @@ from fmpy.validation import validate_fmu
 from fmus import FMUS, unzipped
 from raw_fmi3 import ERROR, vrs
 
-from pam import core
-from pam import fmu as pam_fmu
+from pam.engine import core
+from pam.engine import fmu as pam_fmu
 
 SPEC = FMUS["pam3"]
 STOP, STEP = SPEC.stop_time, SPEC.step_size

@@ -7,9 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pam import steppers
 from pam.cli import main
-from pam.scan import Executor, Settings, scan
+from pam.engine import backends as steppers
+from pam.studies import scan
+from pam.studies.scans import Executor, Settings
 
 SERIAL = Executor(workers=1, progress=False)
 

@@ -21,7 +21,7 @@ from fmpy.build import build_platform_binary
 from fmpy.model_description import read_build_description
 from fmus import FMUS, unzipped
 
-from pam import fmu as pam_fmu
+from pam.engine import fmu as pam_fmu
 
 SPEC = FMUS["pam3"]
 FMI2 = ET.parse(FMUS["pam"].xml).getroot()

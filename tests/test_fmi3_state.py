@@ -17,7 +17,7 @@ from raw_fmi import Instance as Instance2
 from raw_fmi import Library as Library2
 from raw_fmi3 import DISCARD, ERROR, OK
 
-from pam import core
+from pam.engine import core
 
 OUTPUTS = ["p2", "F2", "pS", "p12", "p22", "p1", "v", "v0", "mL", "m", "G_S", "G_1",
            "p_pipeline", "v_bladder"]

@@ -8,7 +8,7 @@ import pytest
 from checkout import REPO
 from fmi_host import ERROR, OK, Host
 
-from pam import core
+from pam.engine import core
 
 XML = ET.parse(REPO / "modelDescription.xml").getroot()
 

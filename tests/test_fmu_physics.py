@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from fmi_host import OK, Host
 
-from pam import fmu
+from pam.engine import fmu
 
 R, T_S, P_A, P_SUPPLY = 287.0, 293.0, 0.098e6, 0.5e6
 D_L = D0 = 0.01
@@ -80,7 +80,7 @@ def test_paper_friction_bladder_mode_rings_down_at_the_reference_rate(label, sup
     The rate of so small a ringing is sensitive to the solver's error: the FMU runs at
     tolerance 1e-8 here and agrees with the reference at 1e-10 within 1 %; at its default
     1e-6 the rate comes out about 4 % slower."""
-    from pam.reference import simulate_reference
+    from pam.model import simulate_reference
     params = {"model": 1} | supply
     r = fmu.simulate(params, stop_time=7.2, step=1e-3, tolerance=1e-8, outputs=("v", "v0"))
     ref = simulate_reference(params, r["time"][r["time"] <= 6.0 + 1e-9], rtol=1e-10,

@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pam import bergh_tijdeman as bt
-from pam import small_signal as ss
-from pam import tube_acoustics as ta
+from pam.acoustics import bergh_tijdeman as bt
+from pam.acoustics import laminar_tube as ta
+from pam.acoustics import small_signal as ss
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNELS = ROOT / "c_src" / "pam_kernels.c"

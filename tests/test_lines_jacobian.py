@@ -7,7 +7,7 @@ lies outside the band the solver is given."""
 import numpy as np
 import pytest
 
-from pam import core
+from pam.engine import core
 
 LAYOUTS = {
     "Model 1, 4 + 3 segments": {"model": 1, "N_L": 4, "N_0": 3},

@@ -8,10 +8,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from pam import core, params
-from pam.regime import Settings
-from pam.regime.core_map import CoreMap, start_time
-from pam.regime.long_run import last_period
+from pam.engine import core, params
+from pam.regime import Settings, last_period, start_time
+from pam.regime.core_map import CoreMap
 
 
 @pytest.fixture

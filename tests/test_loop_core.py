@@ -1,14 +1,15 @@
-"""The closed loop's units stepped in process (pam.loop_core, c_src/pam_loop.c): the
-numbers of the FMUs co-simulated by fmpy's SSP support, to the bit; a state that
+"""The closed loop's units stepped in process (pam.loop.in_process, c_src/pam_loop.c):
+the numbers of the FMUs co-simulated by fmpy's SSP support, to the bit; a state that
 restores; bad values refused with a message that names them."""
 
 import numpy as np
 import pytest
 
-from pam.core import CoreError
-from pam.loop_core import TRACE, LoopCore
-from pam.loop_runners import RUNNERS, run_fmpy_ssp
-from pam.loop_system import STEP, Loop, pack
+from pam.engine.core import CoreError
+from pam.loop import RUNNERS, STEP, pack
+from pam.loop.cosimulation import run_fmpy_ssp
+from pam.loop.in_process import TRACE, LoopCore
+from pam.loop.system import Loop
 
 
 @pytest.mark.parametrize("overrides", [{}, {"n": 25.0, "N_L": 4, "N_0": 4},

@@ -1,10 +1,11 @@
-"""pam.loop_metrics on traces whose answers are known: a load that settles onto a
+"""pam.loop.metrics on traces whose answers are known: a load that settles onto a
 ripple, one that never settles, and one that hunts slower than the PWM period."""
 
 import numpy as np
 import pytest
 
-from pam.loop_metrics import positioning, settling_time
+from pam.loop import positioning
+from pam.loop.metrics import settling_time
 
 N = 40.0  # Hz
 T = np.arange(0, 120001) * 2.5e-5  # 3 s, 1000 samples a period

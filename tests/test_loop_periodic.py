@@ -1,4 +1,4 @@
-"""The closed loop's positioning point as a periodic orbit (pam.loop_periodic): the
+"""The closed loop's positioning point as a periodic orbit (pam.loop.periodic): the
 orbit's numbers against long simulations of the same loop, a loop still ringing when
 the default experiment ends, and the orbits that are not a plain positioning point
 (an unstable orbit, hunting around the dead band) reported as such."""
@@ -6,10 +6,9 @@ the default experiment ends, and the orbits that are not a plain positioning poi
 import numpy as np
 import pytest
 
-from pam.loop import Task
-from pam.loop_metrics import Positioning
-from pam.loop_periodic import LoopChain, long_run, run_point, solve_chain
-from pam.loop_system import STOP_TIME
+from pam.loop import STOP_TIME, Task
+from pam.loop.metrics import Positioning
+from pam.loop.periodic import LoopChain, long_run, run_point, solve_chain
 
 # Slow tier: about a minute of period integrations, converged lines at rtol 1e-8 among them.
 pytestmark = pytest.mark.slow
@@ -30,7 +29,7 @@ def agree(orbit: Positioning, run: Positioning) -> None:
     assert orbit.p2_ptp == pytest.approx(run.p2_ptp, rel=5e-3)
 
 
-# frequencies where the vibration is above pam.loop_metrics' 1 um floor (at 125 Hz it is
+# frequencies where the vibration is above pam.loop.metrics' 1 um floor (at 125 Hz it is
 # 40 nm, which neither regime resolves to 0.5 %)
 @pytest.mark.parametrize("overrides", [{"n": 8.0}, {"n": 40.0}, {"n": 62.5},
                                        {"n": 40.0, "pam.model": 2},

@@ -1,19 +1,18 @@
-"""The closed loop against its independent reference: pam.muscle's physics is that of
-muscle.fmu and controller.fmu, the load is held where the muscle's force equals its
+"""The closed loop against its independent reference: pam.loop.muscle's physics is that
+of muscle.fmu and controller.fmu, the load is held where the muscle's force equals its
 weight, and the co-simulation converges to the monolithic hybrid system of
-pam.loop_reference at first order in the communication step."""
+pam.loop.monolithic at first order in the communication step."""
 
 import numpy as np
 import pytest
 from fmpy import read_model_description, simulate_fmu
 
-from pam import muscle
-from pam.loop import Task, run_trace
-from pam.loop_metrics import positioning, window_bounds
-from pam.loop_reference import simulate_loop
-from pam.loop_runners import build_container, run_container
-from pam.loop_system import Loop, pack
-from pam.paths import loop_fmu_path
+from pam.engine import loop_fmu_path
+from pam.loop import Task, build_container, muscle, pack, positioning, run_trace
+from pam.loop.cosimulation import run_container
+from pam.loop.metrics import window_bounds
+from pam.loop.monolithic import simulate_loop
+from pam.loop.system import Loop
 
 SETTINGS = {"L_n": 2.0, "c": 300.0, "M": 5.0}  # the loop's muscle and load
 
@@ -31,7 +30,7 @@ def test_the_reference_defaults_are_the_fmus():
 
 def test_the_load_follows_the_same_law():
     """muscle.fmu alone at a held pressure, from rest on the lower stop, against
-    scipy on pam.muscle.load_rhs: the lift, the contact with the stop and the
+    scipy on pam.loop.muscle.load_rhs: the lift, the contact with the stop and the
     approach to equilibrium."""
     from scipy.integrate import solve_ivp
 
@@ -62,7 +61,7 @@ def test_the_volume_law_is_the_braid_of_the_force_law():
 
 
 def test_the_controller_follows_the_same_law():
-    """controller.fmu alone, one sample per period, against pam.muscle.Controller
+    """controller.fmu alone, one sample per period, against pam.loop.muscle.Controller
     through the band, the clip and the integral."""
     from fmpy import extract
     from fmpy.fmi2 import FMU2Slave
@@ -95,7 +94,7 @@ def test_the_controller_follows_the_same_law():
 
 
 def test_a_held_pressure_holds_the_load_where_its_force_equals_the_weight():
-    """The static check on the muscle: the holding pressure of pam.muscle for a lift
+    """The static check on the muscle: the holding pressure of pam.loop.muscle for a lift
     x* applied to muscle.fmu; the load settles at x*, and the force there is M g."""
     m = muscle.full_params(SETTINGS)
     target = 0.07

@@ -11,9 +11,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pam import muscle
-from pam.loop_runners import RUNNERS, build_container, run_container, run_fmpy_ssp, run_libcosim
-from pam.loop_system import BINDINGS, CONNECTIONS, SSD_NAME, Loop, LoopError, pack
+from pam.loop import BINDINGS, RUNNERS, LoopError, build_container, muscle, pack
+from pam.loop.cosimulation import run_container, run_fmpy_ssp, run_libcosim
+from pam.loop.system import CONNECTIONS, SSD_NAME, Loop
 
 # Slow tier (three co-simulation runners over the same loop).
 pytestmark = pytest.mark.slow
@@ -134,7 +134,7 @@ def test_the_clocks_differ_by_the_solvers_error_only(traces):
 def test_the_force_is_read_before_or_after_the_exchange(traces):
     """F is a function of the input p: libcosim and fmpy's SSP support read it after
     the step, before passing p2 on (F of the previous point's p2), the container after
-    (F of this point's). pam.muscle's law gives both, to round-off."""
+    (F of this point's). pam.loop.muscle's law gives both, to round-off."""
     law = muscle.full_params(Loop().unit_values()["muscle"])
     for name, lag in (("libcosim", 1), ("container", 0)):
         t = traces[name]

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from test_core_jacobian import STATES_M1, central_difference
 
-from pam import core, fmu
+from pam.engine import core, fmu
 
 P_SUPPLY, P_A = 0.5e6, 0.098e6
 RHO0, T0, T_S = 1.185, 293.15, 293.0

@@ -4,12 +4,11 @@ to 10 s, the invariants it solves in, and where the simulated rule stops too ear
 import numpy as np
 import pytest
 
-from pam import core, params, reference
-from pam.cases import PAPER_CASES
-from pam.regime import Settings, find
-from pam.regime.core_map import CoreMap, reduction, start_time
-from pam.regime.long_run import last_period
-from pam.scan import model_pair
+from pam.engine import core, params
+from pam.model import PAPER_CASES, reference
+from pam.regime import Settings, find, last_period, reduction, start_time
+from pam.regime.core_map import CoreMap
+from pam.studies import model_pair
 
 PERIODIC = Settings(regime="periodic")
 

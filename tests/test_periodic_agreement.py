@@ -7,10 +7,9 @@ tests/test_periodic.py."""
 import numpy as np
 import pytest
 
-from pam.executor import Executor
-from pam.regime import Settings
-from pam.regime.long_run import long_comparisons
-from pam.scan import compare_many, scan_pairs
+from pam.engine import Executor
+from pam.regime import Settings, long_comparisons
+from pam.studies import compare_many, scan_pairs
 
 N_VALUES = [float(v) for v in np.linspace(5, 200, 200)]
 

@@ -8,7 +8,8 @@ import pytest
 from distributed import LocalCluster
 
 from pam.cli import main
-from pam.scan import Executor, Settings, scan
+from pam.studies import scan
+from pam.studies.scans import Executor, Settings
 
 PERIODIC = Settings(regime="periodic")
 

@@ -1,4 +1,4 @@
-"""Self-checks of the scipy reference (pam.reference) against docs/model.md alone.
+"""Self-checks of the scipy reference (pam.model.reference) against docs/model.md alone.
 
 Each test can fail on a wrong equation, a wrong restart or a wrong output rule; none
 compares with the C code. Horizons are short wherever the property allows; the long
@@ -14,9 +14,9 @@ import numpy as np
 import pytest
 import scipy.integrate
 
-import pam.reference as ref
-from pam.cases import PAPER_CASES
-from pam.reference import DEFAULTS, breakpoints, friction, orifice, simulate_reference
+import pam.model.reference as ref
+from pam.model import PAPER_CASES, simulate_reference
+from pam.model.reference import DEFAULTS, breakpoints, friction, orifice
 
 # Slow tier (the long self-checks of the scipy reference).
 pytestmark = pytest.mark.slow
@@ -79,8 +79,8 @@ def test_model2_mass_invariants(lumped_factor: float) -> None:
 
 
 def test_named_masses_are_the_mass_states() -> None:
-    """The harness counts gas from node pressures with these (pam.validation); here they
-    meet the reference's own mass states: Model 1's two half-volume nodes per line, and
+    """The harness counts gas from node pressures with these (pam.studies.validation);
+    here they meet the reference's own mass states: Model 1's two half-volume nodes per line, and
     Model 2's lumped bladder with its factor."""
     t = np.linspace(0.0, 0.05, 26)
     prm = {"model": 1, "waveform": 2}

@@ -1,5 +1,5 @@
 """CI regression: the FMU against the reference traces of tests/data/ (made by
-scripts/make_traces.py from the scipy reference, pam.reference), to within
+scripts/make_traces.py from the scipy reference, pam.model.reference), to within
 1e-4 * p_supply, for every paper case, both models, the case's sine and the square
 valve; and the traces against the reference as it is now."""
 
@@ -8,9 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pam import fmu
-from pam.cases import PAPER_CASES
-from pam.reference import full_params, simulate_reference
+from pam.engine import fmu
+from pam.model import PAPER_CASES, full_params, simulate_reference
 
 DATA = Path(__file__).parent / "data"
 TRACES = sorted(DATA.glob("*.csv"))
@@ -60,8 +59,8 @@ def test_fmu_matches_trace(path):
 @pytest.mark.slow
 @pytest.mark.parametrize("path", TRACES, ids=[p.stem for p in TRACES])
 def test_trace_is_what_the_reference_gives_now(path):
-    """A change of pam.reference shows here, not only when the traces are regenerated.
-    LSODA at rtol 1e-10 (15 times faster than the traces' Radau) agrees with them to
+    """A change of pam.model.reference shows here, not only when the traces are
+    regenerated. LSODA at rtol 1e-10 (15 times faster than the traces' Radau) agrees with them to
     about 1e-3 Pa; the bound, 1e-7 * p_supply, is a thousandth of the FMU's."""
     params = parameters(path)
     time, p2, F2 = np.loadtxt(path, delimiter=",", unpack=True)

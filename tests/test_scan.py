@@ -7,7 +7,8 @@ import pytest
 from distributed import LocalCluster
 
 from pam.cli import main
-from pam.scan import Executor, Settings, model_pair, scan
+from pam.studies import model_pair, scan
+from pam.studies.scans import Executor, Settings
 
 SERIAL = Executor(workers=1, progress=False)
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from fmi_host import ERROR, OK, Host
 
-from pam import core, fmu
-from pam.cases import PAPER_CASES
+from pam.engine import core, fmu
+from pam.model import PAPER_CASES
 
 OUTPUTS = ("p2", "F2", "pS", "p12", "p22", "p1", "v", "v0", "mL", "m", "m_in")
 

@@ -1,10 +1,10 @@
-"""pam.regime.shooting on period maps whose orbits are known: the numerics alone, as a
+"""pam.orbits.shooting on period maps whose orbits are known: the numerics alone, as a
 closed loop's period map would use them."""
 
 import numpy as np
 import pytest
 
-from pam.regime import krylov, shooting
+from pam.orbits import krylov, shooting
 
 
 class Affine:

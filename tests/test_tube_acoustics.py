@@ -1,13 +1,13 @@
-"""The exact laminar tube functions of pam.tube_acoustics: against the Bessel functions
-of the textbook form (J of beta = i^(3/2) Wo), their low- and high-frequency limits,
-Zielke's (1968) tabulated W(tau) through a numerical inverse Laplace transform of W~,
-and the expansion of H over the zeros of J0 against its Bessel form."""
+"""The exact laminar tube functions of pam.acoustics.laminar_tube: against the Bessel
+functions of the textbook form (J of beta = i^(3/2) Wo), their low- and high-frequency
+limits, Zielke's (1968) tabulated W(tau) through a numerical inverse Laplace transform
+of W~, and the expansion of H over the zeros of J0 against its Bessel form."""
 
 import numpy as np
 import pytest
 from scipy import integrate, special
 
-from pam import tube_acoustics as ta
+from pam.acoustics import laminar_tube as ta
 
 # J0 of i^(3/2) Wo grows like exp(Wo/sqrt(2)): the unscaled textbook form is fine here
 WO = np.geomspace(0.05, 30.0, 60)

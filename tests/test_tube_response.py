@@ -1,16 +1,16 @@
-"""pam.tube_response's parts that the comparison rests on, and what it added to
-pam.bergh_tijdeman and pam.small_signal: the closed cylinder's heat conduction, the
-inviscid resonances, the fundamental of a sampled sine, peak matching, and the layout
-at the core's largest N_L."""
+"""pam.acoustics.tube_response's parts that the comparison rests on, and what it added to
+pam.acoustics.bergh_tijdeman and pam.acoustics.small_signal: the closed cylinder's heat
+conduction, the inviscid resonances, the fundamental of a sampled sine, peak matching,
+and the layout at the core's largest N_L."""
 
 import numpy as np
 import pytest
 from scipy import special
 
-from pam import bergh_tijdeman as bt
-from pam import small_signal as ss
-from pam import tube_acoustics as ta
-from pam import tube_response as tr
+from pam.acoustics import bergh_tijdeman as bt
+from pam.acoustics import laminar_tube as ta
+from pam.acoustics import small_signal as ss
+from pam.acoustics import tube_response as tr
 
 S = ta.frequency_variable(np.geomspace(0.1, 100.0, 9))
 

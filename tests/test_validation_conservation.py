@@ -10,9 +10,9 @@ mL + m - m(t0) of the mass states, so the locals alone would be an identity.
 import numpy as np
 import pytest
 
-from pam import core
-from pam.cases import PAPER_CASES
-from pam.validation import mass_residual
+from pam.engine import core
+from pam.model import PAPER_CASES
+from pam.studies.validation import mass_residual
 
 TOL = 1e-9
 T = np.linspace(0.0, 0.3, 151)

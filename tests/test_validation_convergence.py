@@ -13,11 +13,11 @@ import os
 import numpy as np
 import pytest
 
-from pam.cases import PAPER_CASES
 from pam.cli import main
-from pam.executor import Executor, map_ordered
+from pam.engine import Executor, map_ordered
+from pam.model import PAPER_CASES
 from pam.regime import Job, Settings, find, run_job
-from pam.validation import observed_order, segmented
+from pam.studies.validation import observed_order, segmented
 
 TOL = 0.05
 COARSE, FINE = 32, 64

@@ -8,10 +8,10 @@ travels as a shock, faster than a). The same seen along the line in `pam profile
 import numpy as np
 import pytest
 
-from pam import params
+from pam.acoustics.line_modes import wave_speed
 from pam.cli import main
-from pam.line_modes import wave_speed
-from pam.validation import LINES, REST_PRESSURE, lossless_line, step_response
+from pam.engine import params
+from pam.studies.validation import LINES, REST_PRESSURE, lossless_line, step_response
 
 BEFORE, BY = 0.85, 1.1  # in units of the travel time Lx/a
 QUIET, RISEN = 0.01, 0.5  # fractions of the step

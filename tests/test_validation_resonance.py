@@ -4,15 +4,15 @@ lossless closed-end line fed at imposed pressure, against acoustics.
 Tolerance 1 % throughout. With N >= 16 the two lowest modes are (2j-1) a/(4 Lx); with
 N = 1 (the paper's one-cell line) the only mode is sqrt(2) a/(2 pi Lx). a = sqrt(R T_S)
 for capacitance 1 (isothermal), sqrt(k R T_S) for 2 (adiabatic). The test line and why
-its other resistances are negligible: pam.validation's docstring.
+its other resistances are negligible: pam.studies.validation's docstring.
 """
 
 import numpy as np
 import pytest
 
-from pam import core, params
-from pam.line_modes import one_cell, quarter_wave, wave_speed
-from pam.validation import LINES, line_length, lossless_line, resonances
+from pam.acoustics.line_modes import one_cell, quarter_wave, wave_speed
+from pam.engine import core, params
+from pam.studies.validation import LINES, line_length, lossless_line, resonances
 
 TOL = 0.01
 

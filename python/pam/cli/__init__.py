@@ -10,6 +10,8 @@ run starts; outputs are written to a hidden folder beside --out and moved in at 
 
 Each subcommand is a module of this package exposing NAME, HELP, DESCRIPTION,
 configure(parser) and run(args); the parser is built from the list COMMANDS.
+
+May import every other subpackage.
 """
 
 from __future__ import annotations
@@ -33,7 +35,9 @@ from pam.cli import (
     simulate,
 )
 from pam.cli import map as map_command
-from pam.params import ParameterError
+from pam.engine import params
+
+__all__ = ["COMMANDS", "build_parser", "main"]
 
 COMMANDS = (simulate, compare, scan, map_command, reproduce, profile, convergence,
             bergh_tijdeman, loop, loop_scan)
@@ -60,7 +64,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         args.run(args)
-    except (common.UsageError, ParameterError) as error:
+    except (common.UsageError, params.ParameterError) as error:
         print(f"pam: error: {_one_line(error)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 
-from pam import bergh_tijdeman as bt
-from pam import params, steppers
-from pam import small_signal as ss
-from pam import tube_response as tr
+from pam.acoustics import bergh_tijdeman as bt
+from pam.acoustics import small_signal as ss
+from pam.acoustics import tube_response as tr
 from pam.cli import common
-from pam.tables import write_columns
+from pam.engine import ENGINES, params
+from pam.studies import write_columns
 
 NAME = "bergh-tijdeman"
 HELP = "small-signal response of a tube and volume against Bergh and Tijdeman"
@@ -69,7 +69,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="frequencies to check in the time domain")
     p.add_argument("--delta", type=common.positive, metavar="PA",
                    help="amplitude of the sine of --check (default 0.2 %% of p_init)")
-    p.add_argument("--engine", choices=steppers.ENGINES, default="fmu",
+    p.add_argument("--engine", choices=ENGINES, default="fmu",
                    help="what runs --check: fmu (pam.fmu via fmpy, default) or cffi")
 
 

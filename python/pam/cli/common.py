@@ -15,12 +15,12 @@ from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
-from pam import loop_system, params, regime
-from pam.analysis import MAX_DIVERGENCE, Periodic, RepeatRule
-from pam.executor import Executor, default_workers
+from pam import regime
+from pam.criteria import MAX_DIVERGENCE, Periodic, RepeatRule
+from pam.engine import ENGINES, Executor, default_workers, params
+from pam.loop import BINDINGS, STEP, STOP_TIME
 from pam.regime import REGIMES, Settings
-from pam.scan import Sides
-from pam.steppers import ENGINES
+from pam.studies import Sides
 
 RULE = RepeatRule()
 PERIODIC = (f"The periodic regime: {regime.describe(Settings(rule=RULE))}. A run not "
@@ -139,16 +139,16 @@ def add_loop_io(p: argparse.ArgumentParser) -> None:
     """The closed loop's --set (loop parameters and UNIT.NAME), --out, --step and
     --stop-time (pam loop, pam loop-scan)."""
     p.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
-                   help="a loop parameter (" + ", ".join(loop_system.BINDINGS) + ") or "
+                   help="a loop parameter (" + ", ".join(BINDINGS) + ") or "
                    "any unit's variable as UNIT.NAME (pam.L=1, muscle.c=200), repeatable")
     p.add_argument("--out", type=Path, default=Path("pam-out"), metavar="DIR",
                    help="folder for the CSV and PNG files (default: pam-out)")
-    p.add_argument("--step", type=positive, default=loop_system.STEP, metavar="SECONDS",
-                   help=f"communication step (default {loop_system.STEP:g}); a PWM "
+    p.add_argument("--step", type=positive, default=STEP, metavar="SECONDS",
+                   help=f"communication step (default {STEP:g}); a PWM "
                    "period must be a whole number of steps")
-    p.add_argument("--stop-time", type=positive, default=loop_system.STOP_TIME,
+    p.add_argument("--stop-time", type=positive, default=STOP_TIME,
                    metavar="SECONDS",
-                   help=f"simulated time (default {loop_system.STOP_TIME:g})")
+                   help=f"simulated time (default {STOP_TIME:g})")
 
 
 # ---- checking: everything is validated before anything runs or is written -------------

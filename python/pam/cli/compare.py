@@ -4,11 +4,16 @@ from __future__ import annotations
 
 import argparse
 
-from pam import plots
 from pam.cli import common
-from pam.compare import compare_traced, summary_columns, trace_columns
-from pam.scan import model_pair, preflight_pairs
-from pam.tables import write_columns
+from pam.studies import (
+    compare_traced,
+    model_pair,
+    plots,
+    preflight_pairs,
+    summary_columns,
+    trace_columns,
+    write_columns,
+)
 
 NAME = "compare"
 HELP = "Model 1 against Model 2: amplitudes, divergence"

@@ -8,13 +8,11 @@ import math
 import time
 from collections.abc import Sequence
 
-from pam import params, plots
-from pam.cases import PAPER_CASES
 from pam.cli import common
-from pam.executor import map_ordered
+from pam.engine import map_ordered, params
+from pam.model import PAPER_CASES
 from pam.regime import Job, timed_job
-from pam.tables import write_columns
-from pam.validation import observed_order, segmented
+from pam.studies import plots, validation, write_columns
 
 NAME = "convergence"
 DEFAULT_N_LIST = "1,2,4,8,16,32,64"
@@ -73,7 +71,7 @@ def order_text(segments: Sequence[int], amplitudes: Sequence[float]) -> str:
     n1, n2, n3 = segments[-3:]
     if n2 * n2 != n1 * n3:
         return f"observed order: the last three N ({n1}, {n2}, {n3}) are not in a constant ratio"
-    p, monotone = observed_order(amplitudes[-3:], n2 / n1)
+    p, monotone = validation.observed_order(amplitudes[-3:], n2 / n1)
     note = "" if monotone else " (the differences change sign: not in the asymptotic range)"
     return f"observed order from N = {n1}, {n2}, {n3}: {p:.2f}{note}"
 
@@ -86,7 +84,7 @@ def run(args: argparse.Namespace) -> None:
     settings = common.settings(args)
     where = common.executor(args)
     lumped = int(params.full(values)["model"]) == 2
-    configs = [segmented(values, n) for n in args.n_list]
+    configs = [validation.segmented(values, n) for n in args.n_list]
     for config in configs:
         params.preflight(config)
     jobs = [Job(config, settings) for config in configs]

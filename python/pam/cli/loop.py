@@ -7,13 +7,23 @@ import argparse
 
 from fmpy.util import write_csv
 
-from pam import loop_plots, muscle
 from pam.cli import common
-from pam.loop import Task, check, columns_of, run_trace
-from pam.loop_metrics import SETTLE_FRACTION, WINDOW, positioning
-from pam.loop_runners import RUNNERS
-from pam.loop_system import LoopError, parse_sets, ssd_xml
-from pam.tables import write_columns
+from pam.loop import (
+    RUNNERS,
+    SETTLE_FRACTION,
+    WINDOW,
+    LoopError,
+    Task,
+    check,
+    columns_of,
+    muscle,
+    parse_sets,
+    positioning,
+    run_trace,
+    ssd_xml,
+)
+from pam.loop import plots as loop_plots
+from pam.studies import write_columns
 
 NAME = "loop"
 HELP = "the closed loop (valve, muscle, load, controller) to a target position"

@@ -9,16 +9,26 @@ import time
 
 import numpy as np
 
-from pam import loop_plots, regime
+from pam import regime
 from pam.cli import common
-from pam.loop import Task, check, check_grid, snap
-from pam.loop_metrics import WINDOW
-from pam.loop_periodic import TRANSIENT
-from pam.loop_runners import RUNNERS
-from pam.loop_scan import LINES, MODELS, REGIMES, loop_scan, scan_configs
-from pam.loop_system import LoopError, parse_sets
+from pam.loop import (
+    LINES,
+    MODELS,
+    REGIMES,
+    RUNNERS,
+    TRANSIENT,
+    WINDOW,
+    LoopError,
+    Task,
+    check,
+    frequencies,
+    loop_scan,
+    parse_sets,
+    scan_configs,
+)
+from pam.loop import plots as loop_plots
 from pam.regime import Settings
-from pam.tables import write_columns
+from pam.studies import write_columns
 
 NAME = "loop-scan"
 HELP = "the load's vibration against the PWM frequency, beside the paper's algorithm"
@@ -62,19 +72,6 @@ def configure(p: argparse.ArgumentParser) -> None:
                    "container's clock); --regime periodic always steps them in process")
     common.add_max_divergence(p)
     common.add_executor(p)
-
-
-def frequencies(start: float, stop: float, points: int, step: float) -> list[float]:
-    if points < 1:
-        raise common.UsageError(f"--points {points}: must be >= 1")
-    if start > stop:
-        raise common.UsageError(f"--from {start:g} --to {stop:g}: the range is empty")
-    if start == stop and points > 1:
-        raise common.UsageError(f"--from = --to = {start:g} with {points} points")
-    snapped = sorted({snap(float(n), step) for n in np.geomspace(start, stop, points)})
-    for n in snapped:
-        check_grid(n, step)
-    return snapped
 
 
 def run(args: argparse.Namespace) -> None:

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from pam import params, plots
 from pam.cli import common
-from pam.scan import divergence_map, map_pairs, preflight_pairs
-from pam.tables import write_columns
+from pam.engine import params
+from pam.studies import divergence_map, map_pairs, plots, preflight_pairs, write_columns
 
 NAME = "map"
 HELP = "divergence over two parameters (heat map)"

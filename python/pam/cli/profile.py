@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import argparse
 
-from pam import params, profile
 from pam.cli import common
-from pam.tables import write_columns
+from pam.engine import params
+from pam.studies import profile, write_columns
 
 NAME = "profile"
 DEFAULT_SEGMENTS = 32  # one cell has two nodes per line and shows no waves

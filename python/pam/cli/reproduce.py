@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 
 from pam.cli import common
-from pam.reproduce import case_pairs, reproduce
-from pam.scan import preflight_pairs
+from pam.studies import case_pairs, preflight_pairs, reproduce
 
 NAME = "reproduce"
 HELP = "the paper's figures 4-7 and their table"

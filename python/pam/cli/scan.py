@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import time
 
-from pam import params, plots
 from pam.cli import common
-from pam.scan import preflight_pairs, scan, scan_pairs
-from pam.tables import write_columns
+from pam.engine import params
+from pam.studies import plots, preflight_pairs, scan, scan_pairs, write_columns
 
 NAME = "scan"
 HELP = "the paper's steps 1-4 over a frequency range"

@@ -7,9 +7,9 @@ import argparse
 
 from fmpy.util import write_csv
 
-from pam import fmu, params, plots
 from pam.cli import common
-from pam.paths import fmu3_path, fmu_path
+from pam.engine import fmu, fmu3_path, fmu_path, params
+from pam.studies import plots
 
 NAME = "simulate"
 HELP = "run pam.fmu through fmpy; plot pS, p2, F2"

@@ -1,14 +1,18 @@
 """The periodic regime of one configuration, however it is reached: every subcommand,
 scan and validation script asks this package, never a regime directly.
 
-A regime is a way to get there (pam.regime.base.Regime): `simulate` runs the
-transient period by period until a whole period repeats (pam.regime.simulate);
-`periodic` solves for the orbit of the PWM period map by Newton shooting
-(pam.regime.periodic, on the numerics of pam.regime.shooting, which any period map can
-use). A regime that can continue from one configuration to its neighbour also has
-`find_chain`; scans hand it whole chains (`chains`, `run_chain`). The closed loop's
-period map (pam.regime.loop_map) is another such map, which pam.loop_periodic solves
-with the same numerics.
+A regime is a way to get there (base.Regime): `simulate` runs the transient period by
+period until a whole period repeats (simulate); `periodic` solves for the orbit of the
+PWM period map through the core (core_map) by Newton shooting (periodic, on
+pam.orbits). A regime that can continue from one configuration to its neighbour also
+has `find_chain`; scans hand it whole chains (`chains`, `run_chain`). Besides the
+regimes: the coordinates of the core's period map, in which its mass invariants hold
+(`Reduction`, `reduction`, `start_time`: the closed loop's period map, pam.loop,
+reduces pam's state by them too), and the yardstick the regimes are checked against,
+a run simulated to a fixed end (long_run: `last_period`, `long_comparisons`).
+
+May import pam.criteria, pam.orbits, pam.model and pam.engine; its modules are its
+own, the names below its interface.
 """
 
 from __future__ import annotations
@@ -19,14 +23,18 @@ import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from pam.analysis import Periodic
+from pam.criteria import Periodic
 from pam.regime.base import QUANTITIES, TRACE, Regime, RunResult, Settings, near_zero
+from pam.regime.core_map import Reduction, reduction, start_time
+from pam.regime.long_run import LONG, LongJob, last_period, long_comparisons, run_long
 from pam.regime.periodic import Shooting
 from pam.regime.simulate import Simulate
 
-__all__ = ["QUANTITIES", "REGIMES", "TRACE", "Chain", "Job", "Regime", "RunResult",
-           "Settings", "chains", "continues", "describe", "find", "near_zero", "run_chain",
-           "run_job", "timed_job", "traced_pair"]
+__all__ = ["CHAIN_POINTS", "LONG", "QUANTITIES", "REGIMES", "TRACE", "Chain", "Job",
+           "LongJob", "Reduction", "Regime", "RunResult", "Settings", "chains", "continues",
+           "describe", "find", "last_period", "long_comparisons", "near_zero", "reduction",
+           "run_chain", "run_job", "run_long", "start_time", "timed_chain", "timed_job",
+           "traced_pair"]
 
 REGIMES: dict[str, Regime] = {"simulate": Simulate(), "periodic": Shooting()}
 # Points per chain of a continuation: fixed, not derived from the number of workers, so
@@ -111,3 +119,12 @@ class Chain:
 def run_chain(chain: Chain) -> list[Periodic]:
     regime = _regime(chain.settings)
     return regime.find_chain(chain.overrides, chain.settings)  # type: ignore[attr-defined]
+
+
+def timed_chain(chain: Chain) -> tuple[list[Periodic], list[float]]:
+    """run_chain's results and each point's wall seconds (bench/periodic_methods.py)."""
+    timings: list[float] = []
+    regime = _regime(chain.settings)
+    results = regime.find_chain(chain.overrides, chain.settings,  # type: ignore[attr-defined]
+                                timings)
+    return results, timings

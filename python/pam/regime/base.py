@@ -9,9 +9,9 @@ from typing import Protocol
 
 import numpy as np
 
-from pam import reference
-from pam.analysis import NEAR_ZERO_FRACTION, Periodic, RepeatRule
-from pam.regime.shooting import Options
+from pam.criteria import NEAR_ZERO_FRACTION, Periodic, RepeatRule
+from pam.model import reference
+from pam.orbits import Options
 
 QUANTITIES = ("p2", "F2")
 TRACE = ("pS", "p2", "F2")  # the columns a traced run keeps, besides 'time'

@@ -22,7 +22,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from pam import core, reference
+from pam.engine import core
+from pam.model import reference
 
 # Solver scales: 1e5 Pa for pressures, 100 for velocities (m/s) and the wall-memory
 # states: a velocity error of 1 cm/s carries the acoustic pressure of about 10 Pa

@@ -11,9 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pam import core, params
-from pam.analysis import Comparison, Periodic
-from pam.executor import Executor, map_ordered
+from pam.criteria import Comparison, Periodic
+from pam.engine import Executor, core, map_ordered, params
 from pam.regime.base import Settings, near_zero
 from pam.regime.simulate import samples_per_period
 

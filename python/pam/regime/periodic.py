@@ -1,5 +1,5 @@
 """The periodic regime by shooting: the orbit x* = Phi_T(x*) of one configuration's
-forcing period T = 1/n, solved for directly (pam.regime.shooting on the core's period
+forcing period T = 1/n, solved for directly (pam.orbits.shooting on the core's period
 map, pam.regime.core_map), then sampled over one period for its amplitude.
 
 The orbit is that of the system after the one-cell start-up rule (its fronts arrive at
@@ -20,15 +20,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pam import params
-from pam.analysis import Periodic, RepeatRule
-from pam.regime import blas, shooting
+from pam.criteria import Periodic, RepeatRule
+from pam.engine import params
+from pam.orbits import Options, Orbit, note_of, one_thread, response
 from pam.regime.base import TRACE, RunResult, Settings
 from pam.regime.core_map import CoreMap, Reduction, reduction, start_time
 from pam.regime.simulate import MAX_SPACING, MIN_SAMPLES, samples_per_period
 
 WARM_PERIODS = 3  # 1 and 6 measured to cost about the same on single one-cell points
-NEAR_DOUBLING = 0.05  # a multiplier within this of -1 is flagged
 KEPT_MULTIPLIERS = 6
 
 
@@ -37,23 +36,9 @@ class Solved:
     """A configuration's orbit as the regime found it, enough to continue from or draw."""
 
     result: Periodic
-    orbit: shooting.Orbit
+    orbit: Orbit
     map: CoreMap
     cold: bool
-
-
-def note_of(orbit: shooting.Orbit) -> str:
-    """Why an orbit is flagged ("" if it is not)."""
-    if not orbit.converged:
-        return f"no orbit found, residual {orbit.residual:.1e}"
-    if orbit.periods > 1:
-        return f"repeats every {orbit.periods} periods"
-    if not orbit.stable:
-        return f"unstable orbit, |multiplier| {orbit.largest:.3f}"
-    doubling = orbit.multipliers[np.abs(orbit.multipliers + 1.0) < NEAR_DOUBLING]
-    if doubling.size:
-        return f"near period doubling, multiplier {doubling[0].real:.3f}"
-    return ""
 
 
 def _compatible(previous: Solved | None, red: Reduction, switching: bool) -> bool:
@@ -75,9 +60,9 @@ def solve(values: Mapping[str, float], settings: Settings, previous: Solved | No
             # the neighbour's orbit (or the prediction from it), restored with this
             # configuration's invariants
             start = previous.orbit.z if guess is None else guess
-            orbit = shooting.response(cmap, start, opts, memory=previous.orbit.memory)
+            orbit = response(cmap, start, opts, memory=previous.orbit.memory)
         if not warm or not (orbit.converged and orbit.stable):
-            cold = shooting.response(cmap, cmap.transient(t + WARM_PERIODS * cmap.period), opts)
+            cold = response(cmap, cmap.transient(t + WARM_PERIODS * cmap.period), opts)
             cold.evaluations += round(t * values["n"]) + WARM_PERIODS
             if warm:
                 cold.evaluations += orbit.evaluations
@@ -89,7 +74,7 @@ def solve(values: Mapping[str, float], settings: Settings, previous: Solved | No
     return Solved(result, orbit, cmap, not warm)
 
 
-def _measure(cmap: CoreMap, orbit: shooting.Orbit, settings: Settings) -> Periodic:
+def _measure(cmap: CoreMap, orbit: Orbit, settings: Settings) -> Periodic:
     """The orbit sampled as the simulated regime samples a period: its amplitude, mean
     and residual (the sampled periods' end against their start)."""
     k = samples_per_period(cmap.values["n"], settings.rule)
@@ -164,7 +149,7 @@ class Shooting:
     """The regime reached by Newton shooting on the period map."""
 
     def describe(self, rule: RepeatRule) -> str:
-        opts = shooting.Options()
+        opts = Options()
         start = "the first PWM period start after the start-up fronts (L/c, L0/c)"
         if rule.min_time > 0:
             start += f" and after {rule.min_time:g} s"
@@ -182,21 +167,21 @@ class Shooting:
                 f"k = {opts.subharmonics}) or a multiplier near -1 is flagged")
 
     def find(self, overrides: Mapping[str, float], settings: Settings) -> Periodic:
-        with blas.one_thread():
+        with one_thread():
             solved = solve(params.full(overrides), settings)
         solved.map.close()
         return solved.result
 
-    def find_chain(self, chain: Sequence[Mapping[str, float]],
-                   settings: Settings) -> list[Periodic]:
-        with blas.one_thread():
-            return solve_chain(chain, settings)
+    def find_chain(self, chain: Sequence[Mapping[str, float]], settings: Settings,
+                   timings: list[float] | None = None) -> list[Periodic]:
+        with one_thread():
+            return solve_chain(chain, settings, timings)
 
     def traced_pair(self, a: Mapping[str, float], b: Mapping[str, float],
                     settings: Settings, horizon: float) -> tuple[RunResult, RunResult]:
         """Both orbits drawn from the later of their start times, for at least three
         response periods and up to `horizon`."""
-        with blas.one_thread():
+        with one_thread():
             solved = [solve(params.full(side), settings) for side in (a, b)]
         try:
             start = max(s.map.t for s in solved)

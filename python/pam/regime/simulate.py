@@ -15,10 +15,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from pam import params, reference
-from pam.analysis import Periodic, Repeating, RepeatRule
+from pam.criteria import Periodic, Repeating, RepeatRule
+from pam.engine import params, stepper
+from pam.model import reference
 from pam.regime.base import TRACE, RunResult, Settings, near_zero
-from pam.steppers import stepper
 
 MIN_SAMPLES = 64
 MAX_SPACING = 1e-3  # s
