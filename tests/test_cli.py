@@ -33,6 +33,35 @@ def test_version_from_the_console_entry():
     assert done.stdout.strip() == f"pam {__version__}"
 
 
+# Reports which modules a `pam` command line loaded, after its exit
+LOADED = """
+import sys
+from pam.cli import main
+try:
+    main(sys.argv[1:])
+except SystemExit:
+    pass
+print(" ".join(sorted(sys.modules)))
+"""
+LIBRARIES = {"numpy", "scipy", "matplotlib", "fmpy", "dask", "distributed", "cffi"}
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["--version"], ["simulate", "--help"]],
+                         ids=" ".join)
+def test_help_and_version_load_none_of_the_library(argv):
+    """`pam --help` and `pam --version` answer without the library: a subcommand's
+    module, and what it runs on, is imported only when that subcommand is parsed."""
+    done = subprocess.run([sys.executable, "-c", LOADED, *argv], capture_output=True,
+                          text=True, check=True)
+    modules = set(done.stdout.splitlines()[-1].split())
+    loaded = {name.split(".")[0] for name in modules} & LIBRARIES
+    commands = {name for name in modules if name.startswith("pam.cli.")}
+    if argv[0] == "simulate":  # the probe sees what a subcommand loads
+        assert {"numpy", "fmpy"} <= loaded and "pam.cli.simulate" in commands
+    else:
+        assert not loaded and not commands and "pam.cli" in modules
+
+
 def test_every_command_is_there():
     assert NAMES == ["simulate", "compare", "scan", "map", "reproduce", "profile",
                      "convergence", "bergh-tijdeman", "loop", "loop-scan"]

@@ -22,7 +22,7 @@ what it holds):
    segmented lines, the waves along them, figures and tables
 8. loop: the closed loop of valve, muscle, load and controller: its description, its
    co-simulation and in-process runs, its reference, its periodic orbit, its scan
-9. cli: the `pam` command, a module per subcommand
+9. cli: the `pam` command, a module per subcommand, each imported only when it runs
 
 The native files (the FMUs, the core library and its header) are in _native/, or where
 $PAM_FMU, $PAM_FMU3, $PAM_MUSCLE_FMU, $PAM_CONTROLLER_FMU and $PAM_CORE_LIB say.

@@ -16,8 +16,6 @@ from pam.cli import common
 from pam.engine import ENGINES, params
 from pam.studies import write_columns
 
-NAME = "bergh-tijdeman"
-HELP = "small-signal response of a tube and volume against Bergh and Tijdeman"
 DESCRIPTION = (
     "The tube is the pipeline (--set L, D_L, N_L; default N_L = 64), the volume the lumped "
     "bladder of Model 2 (--volume or --volume-ratio; default the FMU's bladder volume), "

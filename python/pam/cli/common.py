@@ -1,5 +1,6 @@
-"""What every `pam` subcommand shares: the parser class, option types and option groups,
-checking the input before anything runs, and writing the outputs all or nothing.
+"""What every `pam` subcommand shares: option types and option groups, checking the
+input before anything runs, and writing the outputs all or nothing. (The parser
+class and UsageError are the package's, pam.cli, which imports none of the library.)
 
 Command modules import this one and the library, never each other.
 """
@@ -16,6 +17,7 @@ from contextlib import contextmanager
 from pathlib import Path
 
 from pam import regime
+from pam.cli import UsageError
 from pam.criteria import MAX_DIVERGENCE, Periodic, RepeatRule
 from pam.engine import ENGINES, Executor, default_workers, params
 from pam.loop import BINDINGS, STEP, STOP_TIME
@@ -29,15 +31,6 @@ PERIODIC = (f"The periodic regime: {regime.describe(Settings(rule=RULE))}. A run
             f"{regime.describe(Settings(rule=RULE, regime='periodic'))}.")
 REACHED = (PERIODIC + " A2 below 1e-5*p_supply is flagged 'A2 near zero'. Divergence = "
            "(A1 - A2)/A2 in %, signed.")
-
-
-class UsageError(Exception):
-    """Bad command-line input: exit status 2 with this one-line message."""
-
-
-class Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # type: ignore[override]
-        raise UsageError(message)
 
 
 # ---- option types: a bad value is a one-line error naming it ----------------------------

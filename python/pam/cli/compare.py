@@ -15,8 +15,6 @@ from pam.studies import (
     write_columns,
 )
 
-NAME = "compare"
-HELP = "Model 1 against Model 2: amplitudes, divergence"
 DESCRIPTION = ("Model 1 against Model 2 for the same parameters. " + common.REACHED
                + " Writes compare.csv (traces), compare_summary.csv, compare.png.")
 

@@ -14,9 +14,7 @@ from pam.model import PAPER_CASES
 from pam.regime import Job, timed_job
 from pam.studies import plots, validation, write_columns
 
-NAME = "convergence"
 DEFAULT_N_LIST = "1,2,4,8,16,32,64"
-HELP = "amplitude of p2 against the number of segments N"
 DESCRIPTION = (
     "The amplitude of p2 in the periodic regime of one case for every N of --n-list "
     "(N_L = N_0 = N; with model=2 N_L = N), its change from the previous N, and the "

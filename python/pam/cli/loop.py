@@ -25,8 +25,6 @@ from pam.loop import (
 from pam.loop import plots as loop_plots
 from pam.studies import write_columns
 
-NAME = "loop"
-HELP = "the closed loop (valve, muscle, load, controller) to a target position"
 DESCRIPTION = (
     "Run the closed loop of the paper's Fig. 1 (pam.fmu fills the muscle, muscle.fmu "
     "lifts the load, controller.fmu sets the duty from the load's lift at every PWM "

@@ -30,8 +30,6 @@ from pam.loop import plots as loop_plots
 from pam.regime import Settings
 from pam.studies import write_columns
 
-NAME = "loop-scan"
-HELP = "the load's vibration against the PWM frequency, beside the paper's algorithm"
 DESCRIPTION = (
     "Run the closed loop (as `pam loop` does) at every PWM frequency of a geometric "
     "range, each snapped to the nearest frequency whose period is a whole number of "

@@ -8,8 +8,6 @@ from pam.cli import common
 from pam.engine import params
 from pam.studies import divergence_map, map_pairs, plots, preflight_pairs, write_columns
 
-NAME = "map"
-HELP = "divergence over two parameters (heat map)"
 DESCRIPTION = ("The divergence over a grid of two parameters. " + common.REACHED
                + " Writes map.csv and map.png.")
 

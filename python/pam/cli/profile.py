@@ -9,9 +9,7 @@ from pam.cli import common
 from pam.engine import params
 from pam.studies import profile, write_columns
 
-NAME = "profile"
 DEFAULT_SEGMENTS = 32  # one cell has two nodes per line and shows no waves
-HELP = "space-time picture of pressure along pipeline and bladder"
 DESCRIPTION = (
     "Pressure at every node of the pipeline and the bladder over time (core API), drawn "
     "over position and time: the waves travel and reflect. Unless --set gives N_L (and, "

@@ -7,8 +7,6 @@ import argparse
 from pam.cli import common
 from pam.studies import case_pairs, preflight_pairs, reproduce
 
-NAME = "reproduce"
-HELP = "the paper's figures 4-7 and their table"
 DESCRIPTION = ("Figures 4-7 of the paper (both models, sine valve pressure, 0.5 s) as PNG "
                "and CSV, and reproduce.md / reproduce.csv: A1, A2, our divergence and the "
                "paper's. --set applies to every case (for sensitivity studies). "

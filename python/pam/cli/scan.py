@@ -9,8 +9,6 @@ from pam.cli import common
 from pam.engine import params
 from pam.studies import plots, preflight_pairs, scan, scan_pairs, write_columns
 
-NAME = "scan"
-HELP = "the paper's steps 1-4 over a frequency range"
 DESCRIPTION = ("Compare Model 1 with Model 2 at every point of a range of n (or of "
                "--param). " + common.REACHED + " Lists the undesirable values (|divergence| "
                "> --max-divergence, or NaN), groups consecutive ones into bands and, with "

@@ -11,8 +11,6 @@ from pam.cli import common
 from pam.engine import fmu, fmu3_path, fmu_path, params
 from pam.studies import plots
 
-NAME = "simulate"
-HELP = "run pam.fmu through fmpy; plot pS, p2, F2"
 DESCRIPTION = ("Run pam.fmu through fmpy from t = 0 and plot pS, p2, F2. Writes "
                "simulate.csv and simulate.png. --fmi 3 runs pam3.fmu, the same core as "
                "an FMI 3.0 FMU, instead.")
