@@ -26,6 +26,7 @@ import re
 import shutil
 import statistics
 import sys
+import time
 from pathlib import Path
 
 from callgrind import case, profiles
@@ -125,6 +126,28 @@ def scan_timing(reps: int) -> tuple[str, Target]:
                             else "other bands"))
 
 
+STARTUP_GOAL = 0.3
+
+
+def cli_startup(reps: int) -> tuple[str, Target]:
+    """`pam --help` and `pam --version` through the console script, each a fresh
+    process as a user runs it: a subcommand's module, and the library under it, is
+    imported only when that subcommand runs."""
+    pam = Path(sys.executable).parent / "pam"
+    runs: dict[str, list[float]] = {"--help": [], "--version": []}
+    for _ in range(reps):
+        for option, times in runs.items():
+            began = time.perf_counter()
+            sh([str(pam), option])
+            times.append(time.perf_counter() - began)
+    rows = [[f"pam {option}", statistics.median(times), min(times), max(times), len(times)]
+            for option, times in runs.items()]
+    slower = max(statistics.median(times) for times in runs.values())
+    return (md_table(["command", "wall s (median)", "min", "max", "runs"], rows),
+            Target("`pam --help` and `pam --version` (the slower)", STARTUP_GOAL, slower, "s",
+                   higher_is_better=False))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats (noisier)")
@@ -133,7 +156,7 @@ def main() -> None:
                          "with the report, keeping the notes above it")
     ap.add_argument("--skip", nargs="*", default=[],
                     help="sections to skip: solvers cases main memory segments options modes "
-                         "scan periodic wine profile band failures reg")
+                         "scan periodic wine profile band failures reg startup")
     args = ap.parse_args()
     stale = stale_build()
     if stale:
@@ -177,6 +200,10 @@ def main() -> None:
         targets.append(target)
         sections.append(("Target: the 200-frequency x 2-model scan (5-200 Hz, cffi engine)",
                          text))
+    if "startup" not in skip:
+        text, target = cli_startup(max(10, reps))
+        targets.append(target)
+        sections.append(("Target: `pam --help` and `pam --version` (console script)", text))
     if "periodic" not in skip:
         found_sections, found = periodic_regimes(1 if args.quick else 3)
         sections += found_sections
