@@ -92,20 +92,6 @@ def _output_names() -> tuple[str, ...]:
     return tuple(ffi.string(lib.pam_out_name(i)).decode() for i in range(lib.pam_out_count()))
 
 
-def output_names() -> list[str]:
-    return list(_output_names())
-
-
-def output_value_references() -> list[int]:
-    _, lib = _library()
-    return [lib.pam_out_vr(i) for i in range(lib.pam_out_count())]
-
-
-def guid() -> str:
-    ffi, lib = _library()
-    return ffi.string(lib.pam_guid()).decode()
-
-
 def _params(values: Mapping[str, float]) -> tuple[object, object]:
     """The C configuration block: (owner, pointer); the owner must outlive the pointer."""
     ffi, lib = _library()

@@ -137,12 +137,3 @@ def positioning(trace: Mapping[str, np.ndarray], n: float, x_target: float,
         periodic=periodic(t, x, n, t0=t0), duty_mean=mean("duty"),
         p2_mean=mean("p2"), p2_ptp=ptp("p2"), force_mean=mean("F"), force_ptp=ptp("F"),
         kappa_ptp=ptp("kappa"), window_start=float(t[first]))
-
-
-def trajectory_difference(a: Mapping[str, np.ndarray], b: Mapping[str, np.ndarray],
-                          name: str = "x") -> float:
-    """Largest |a - b| of one variable over two traces on the same time grid."""
-    ta, tb = np.asarray(a["time"]), np.asarray(b["time"])
-    if ta.shape != tb.shape or not np.allclose(ta, tb, rtol=0, atol=1e-9):
-        raise ValueError("the traces are not on the same time grid")
-    return float(np.max(np.abs(np.asarray(a[name]) - np.asarray(b[name]))))
