@@ -4,14 +4,17 @@ from __future__ import annotations
 
 import argparse
 
-from pam import plots
 from pam.cli import common
-from pam.compare import compare_traced, summary_columns, trace_columns
-from pam.scan import model_pair, preflight_pairs
-from pam.tables import write_columns
+from pam.studies import (
+    compare_traced,
+    model_pair,
+    plots,
+    preflight_pairs,
+    summary_columns,
+    trace_columns,
+    write_columns,
+)
 
-NAME = "compare"
-HELP = "Model 1 against Model 2: amplitudes, divergence"
 DESCRIPTION = ("Model 1 against Model 2 for the same parameters. " + common.REACHED
                + " Writes compare.csv (traces), compare_summary.csv, compare.png.")
 
