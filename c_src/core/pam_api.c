@@ -36,13 +36,6 @@ const char *pam_out_name(int index)
     return (index >= 0 && index < PAM_NOUT) ? PAM_OUTPUT_NAMES[index] : NULL;
 }
 
-int pam_out_vr(int index)
-{
-    return (index >= 0 && index < PAM_NOUT) ? (int)PAM_UNIT.first_output_vr + index : -1;
-}
-
-const char *pam_guid(void) { return PAM_GUID; }
-
 size_t pam_config_size(void) { return sizeof(pam_config); }
 
 void pam_config_defaults(pam_config *config) { fmu_table_defaults(&PAM_UNIT, config); }

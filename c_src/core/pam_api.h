@@ -29,8 +29,6 @@ int pam_var_get(int index, pam_var_info *info);
 int pam_var_find(const char *name);
 int pam_out_count(void);
 const char *pam_out_name(int index);
-int pam_out_vr(int index);
-const char *pam_guid(void);
 
 size_t pam_config_size(void);
 void pam_config_defaults(struct pam_config *config);

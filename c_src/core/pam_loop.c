@@ -1,6 +1,6 @@
 /* The closed loop of pam.fmu, muscle.fmu and controller.fmu in one process (pam_api.h):
  * the three units the FMUs are built from, stepped by the co-simulation scheme of the
- * project's loop runners (python/pam/loop_runners.py), so that a period of the loop
+ * project's loop runners (python/pam/loop/cosimulation.py), so that a period of the loop
  * costs one call and its state can be saved and restored as a vector, which shooting
  * on the loop's period map needs. The scheme, as the runners apply it to the FMUs:
  * a fixed step h; at t_k = k*h (the container's clock) every unit takes its inputs from

@@ -13,7 +13,7 @@ States are scaled by their magnitude (pressures ~1e5 Pa, velocities ~1 m/s) befo
 solve, a similarity transform that leaves H unchanged and the matrix better balanced.
 
 Only segmented layouts (N_L or N_0 above 1) are covered. Their state vector
-(c_src/pam_lines.h): [m_in, pipeline, bladder], a line of N segments being N + 1 nodes
+(c_src/pam/pam_lines.h): [m_in, pipeline, bladder], a line of N segments being N + 1 nodes
 and N segments interleaved with a stride of 2 + heat + shear states: node j holds q_j
 (its density times R T_S) and its heat states theta (K), segment i its velocity and
 its shear states; Model 2's lumped bladder is a line of one node. A node's pressure is

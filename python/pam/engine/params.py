@@ -1,6 +1,6 @@
 """Parameters by their FMU names: parsing `NAME=VALUE` and checking it against the core.
 
-The core's variable table (c_src/pam_variables.c, read through `core.variables()`) is the one
+The core's variable table (fmu/pam/pam_variables.c, read through `core.variables()`) is the one
 source of names, defaults and bounds; this module only turns command-line text into
 checked numbers and says, in one line, what is wrong when it cannot.
 """

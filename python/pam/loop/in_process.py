@@ -1,5 +1,5 @@
 """The closed loop's three units (those of pam.fmu, muscle.fmu and controller.fmu)
-stepped in one process through the core library (c_src/pam_loop.c), by the scheme of
+stepped in one process through the core library (c_src/core/pam_loop.c), by the scheme of
 the loop's co-simulation runners (pam.loop.cosimulation): a fixed step, Jacobi, the start
 values passed once. Its state is one vector that can be saved and restored, and a
 stretch of steps is one call: what shooting on the loop's period map needs."""
