@@ -13,20 +13,19 @@ import json
 import subprocess
 import sys
 from functools import cache
-from pathlib import Path
 
 import pytest
-from fmus import FMUS, MATRIX_NAMES, open_minimum, unzipped
-from matrix_fmi import dialect
-from matrix_probe import build_rows
-from matrix_rows import SETTABLE, read_variables
+from support.checkout import TESTS
+from support.fmus import FMUS, MATRIX_NAMES, open_minimum, unzipped
+from support.matrix_fmi import dialect
+from support.matrix_probe import build_rows
+from support.matrix_rows import SETTABLE, read_variables
 
 # Slow tier (the whole matrix, every row in a child host process).
 pytestmark = pytest.mark.slow
 
 OK, DISCARD, ERROR = 0, 2, 3
 NAMES = MATRIX_NAMES
-HERE = Path(__file__).parent
 
 
 def variables(fmu: str):
@@ -44,9 +43,9 @@ ACCEPTED_IN_ERROR = ("deserialize_in_error", "free_state_in_error", "set_state_i
 @cache
 def probe(fmu: str) -> subprocess.CompletedProcess:
     # the timeout is a hang guard, not a measurement
-    return subprocess.run([sys.executable, str(HERE / "matrix_probe.py"), fmu,
+    return subprocess.run([sys.executable, "-m", "support.matrix_probe", fmu,
                            str(unzipped(fmu))],
-                          capture_output=True, text=True, timeout=300, cwd=HERE)
+                          capture_output=True, text=True, timeout=300, cwd=TESTS)
 
 
 @cache

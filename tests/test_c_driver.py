@@ -6,7 +6,7 @@ ASan+UBSan build of the driver and the FMU (build-asan), which must stay silent.
 import subprocess
 
 import pytest
-from c_driver import DRIVER, SANITIZER_ENV, build_sanitized, run
+from support.c_driver import DRIVER, SANITIZER_ENV, build_sanitized, run
 
 CHECKS = ("threads", "states", "abuse")
 

@@ -3,7 +3,7 @@
 import shutil
 import subprocess
 
-from checkout import REPO
+from support.checkout import REPO
 
 FOLDERS = ("c_src", "fmu", "tests/c", "fuzz", "bench")
 THEIRS = REPO / "c_src" / "fmi"

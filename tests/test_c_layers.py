@@ -11,7 +11,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from checkout import BUILD, REPO
+from support.checkout import BUILD, REPO
 
 # what configuring the tree reads
 TREE = ("CMakeLists.txt", "modelDescription.xml", "cmake", "c_src", "fmu", "tests/c")

@@ -8,9 +8,9 @@ import math
 
 import numpy as np
 import pytest
-from fmi_host import DISCARD, OK, Host
 from fmpy import read_model_description
-from fmus import unzipped
+from support.fmi_host import DISCARD, OK, Host
+from support.fmus import unzipped
 
 N = 40.0
 DEFAULTS = {"x_target": 0.015, "K_p": 100.0, "K_i": 0.0, "band": 5e-4, "n": N}

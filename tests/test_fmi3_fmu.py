@@ -13,11 +13,11 @@ import xml.etree.ElementTree as ET
 import fmpy
 import numpy as np
 import pytest
-from fmi3_host import Host
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
-from fmus import FMUS, unzipped
-from raw_fmi3 import ERROR, vrs
+from support.fmi3_host import Host
+from support.fmus import FMUS, unzipped
+from support.raw_fmi3 import ERROR, vrs
 
 from pam.engine import core
 from pam.engine import fmu as pam_fmu

@@ -15,11 +15,11 @@ import zipfile
 
 import numpy as np
 import pytest
-from checkout import REPO
 from fmpy import extract
 from fmpy.build import build_platform_binary
 from fmpy.model_description import read_build_description
-from fmus import FMUS, unzipped
+from support.checkout import REPO
+from support.fmus import FMUS, unzipped
 
 from pam.engine import fmu as pam_fmu
 

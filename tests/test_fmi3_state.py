@@ -10,12 +10,12 @@ import zlib
 
 import numpy as np
 import pytest
-from fmi3_host import Host
-from fmus import FMUS, unzipped
-from raw_fmi import OK as OK2
-from raw_fmi import Instance as Instance2
-from raw_fmi import Library as Library2
-from raw_fmi3 import DISCARD, ERROR, OK
+from support.fmi3_host import Host
+from support.fmus import FMUS, unzipped
+from support.raw_fmi import OK as OK2
+from support.raw_fmi import Instance as Instance2
+from support.raw_fmi import Library as Library2
+from support.raw_fmi3 import DISCARD, ERROR, OK
 
 from pam.engine import core
 

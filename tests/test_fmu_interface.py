@@ -5,8 +5,8 @@ import math
 import xml.etree.ElementTree as ET
 
 import pytest
-from checkout import REPO
-from fmi_host import ERROR, OK, Host
+from support.checkout import REPO
+from support.fmi_host import ERROR, OK, Host
 
 from pam.engine import core
 

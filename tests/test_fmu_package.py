@@ -7,7 +7,7 @@ import zipfile
 
 import pytest
 from fmpy.validation import validate_fmu
-from fmus import FMUS, NAMES, unzipped
+from support.fmus import FMUS, NAMES, unzipped
 
 LICENCES = {"documentation/licenses/pam-fmu-LICENSE.txt"}
 SUNDIALS_LICENCES = {"documentation/licenses/SUNDIALS-LICENSE.txt",

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from fmi_host import OK, Host
+from support.fmi_host import OK, Host
 
 from pam.engine import fmu
 

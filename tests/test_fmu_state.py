@@ -6,19 +6,14 @@ Against the run that went on without a restore it differs only by CVODE's own er
 import json
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from fmi_host import ERROR, OK, Host
+from support.checkout import TESTS
+from support.fmi_host import ERROR, OK, Host
+from support.state_probe import AFTER, BEFORE, PARAMS, STEP, steps
 
-HERE = Path(__file__).parent
-OUTPUTS = ("p2", "F2", "pS", "p12", "p22", "p1", "v", "v0", "mL", "m", "G_S", "G_1")
-STEP, BEFORE, AFTER = 1e-3, 100, 100
 P_SUPPLY = 0.5e6
-# the sine valve has no discontinuity at the restore point, so that the continued run
-# keeps its CVODE history while the restored one restarts: the hard case
-PARAMS = {"waveform": 2}
 CASES = {"model 1": {"waveform": 2}, "model 2": {"waveform": 2, "model": 2},
          "square PWM": {"n": 33.0}, "segmented lines": {"waveform": 2, "N_L": 20, "N_0": 10}}
 # The rolled-back run restarts CVODE, the continued one does not: they differ by the
@@ -26,14 +21,6 @@ CASES = {"model 1": {"waveform": 2}, "model 2": {"waveform": 2, "model": 2},
 # 4e-5 at rtol 1e-6, 3e-7 at 1e-8). 1e-6 relative therefore needs rtol 1e-8.
 ROLLBACK_RTOL, ROLLBACK_TOLERANCE = 1e-6, 1e-8
 STEP_INDEPENDENCE = 1e-3 * P_SUPPLY  # test_fmu_physics.py, on p2
-
-
-def steps(host, t0: float, n: int, dt: float) -> np.ndarray:
-    rows = []
-    for k in range(n):
-        assert host.call("doStep", t0 + k * dt, dt) == OK, host.errors()
-        rows.append(host.get(OUTPUTS))
-    return np.array(rows)
 
 
 @pytest.fixture
@@ -93,8 +80,8 @@ def test_rejected_step_retried_smaller_stays_step_independent(new_host, case):
 
 def test_serialized_state_restores_in_another_process(new_host, unzipped, tmp_path):
     out = tmp_path / "child.json"
-    done = subprocess.run([sys.executable, str(HERE / "state_probe.py"), str(unzipped),
-                           str(out)], capture_output=True, text=True, timeout=120, cwd=HERE)
+    done = subprocess.run([sys.executable, "-m", "support.state_probe", str(unzipped),
+                           str(out)], capture_output=True, text=True, timeout=120, cwd=TESTS)
     assert done.returncode == 0 and done.stderr == "", done.stderr
     child = json.loads(out.read_text())
     host = new_host()  # never initialized: the state brings everything

@@ -10,7 +10,7 @@ import shutil
 import subprocess
 
 import pytest
-from checkout import REPO
+from support.checkout import REPO
 
 SECONDS = 30
 

@@ -9,7 +9,7 @@ import zipfile
 import fmpy
 import numpy as np
 import pytest
-from fmus import FMUS, NAMES
+from support.fmus import FMUS, NAMES
 
 # Slow tier (external importers (libcosim, fmutool) in child processes).
 pytestmark = pytest.mark.slow

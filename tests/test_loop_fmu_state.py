@@ -11,10 +11,10 @@ import zlib
 
 import numpy as np
 import pytest
-from fmi_host import ERROR, OK, Host
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
-from fmus import unzipped
+from support.fmi_host import ERROR, OK, Host
+from support.fmus import unzipped
 
 # fmi2_state.c: a 24-byte header, then the snapshot's six 32-bit fields and four
 # doubles, then the configuration's values, the unit's values, and a CRC-32 of it all

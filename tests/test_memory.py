@@ -10,7 +10,7 @@ cycles, and a leaked solver by megabytes; 64 kB leaves 16 pages for allocator no
 
 import re
 
-from c_driver import DRIVER, run
+from support.c_driver import DRIVER, run
 
 CYCLES = 10_000
 BOUND_KB = 64

@@ -6,7 +6,7 @@ import math
 import xml.etree.ElementTree as ET
 
 import pytest
-from fmus import FMUS, NAMES, c_rows, tables
+from support.fmus import FMUS, NAMES, c_rows, tables
 
 XML = {name: ET.parse(fmu.xml).getroot() for name, fmu in FMUS.items()}
 XML_TYPE = {"Real": ("Real",), "Integer": ("Enumeration", "Integer"), "Boolean": ("Boolean",)}

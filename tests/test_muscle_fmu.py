@@ -9,11 +9,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmi_host import OK, Host
 from fmpy import read_model_description
-from fmus import BUILD, unzipped
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
+from support.fmi_host import OK, Host
+from support.fmus import BUILD, unzipped
 
 DATA = Path(__file__).parent / "data" / "muscle" / "dmsp10_250_force_map.csv"
 P_A, L_N, G = 0.098e6, 0.25, 9.81

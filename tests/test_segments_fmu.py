@@ -4,7 +4,7 @@ runs are the core's (the same sources) to 1e-9 relative on the same grid."""
 
 import numpy as np
 import pytest
-from fmi_host import ERROR, OK, Host
+from support.fmi_host import ERROR, OK, Host
 
 from pam.engine import core, fmu
 from pam.model import PAPER_CASES

@@ -13,11 +13,11 @@ from pathlib import Path
 import fmpy
 import numpy as np
 import pytest
-from checkout import BUILD
 from fmpy import extract
 from fmpy.build import build_platform_binary
 from fmpy.util import create_zip_archive
 from fmpy.validation import validate_fmu
+from support.checkout import BUILD
 
 # The reference is the CMake build's linux64 (x86-64) binary: elsewhere there is nothing
 # to compare with. fmpy names the folder linux64 on 64-bit ARM as well, hence the check

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from fmus import FMUS, MATRIX_NAMES, open_minimum, unzipped
-from matrix_fmi import dialect
-from matrix_probe import build_rows
-from matrix_rows import read_variables, value_rows
-from raw_fmi import DISCARD, ERROR
-from wine_master import (
+from support.fmus import FMUS, MATRIX_NAMES, open_minimum, unzipped
+from support.matrix_fmi import dialect
+from support.matrix_probe import build_rows
+from support.matrix_rows import read_variables, value_rows
+from support.raw_fmi import DISCARD, ERROR
+from support.wine_master import (
     LINUX_MASTER,
     Run,
     Wine,

@@ -6,8 +6,8 @@ import shutil
 import subprocess
 
 import pytest
-from checkout import REPO
-from fmus import FMUS, MATRIX_NAMES, unzipped
+from support.checkout import REPO
+from support.fmus import FMUS, MATRIX_NAMES, unzipped
 
 TIMEOUT = 600  # a hang guard for objdump and nm, not a measurement
 

@@ -2,14 +2,15 @@
 the FMU writes to stderr: runs every row of one FMU's matrix on a fresh instance, through
 the raw master of its FMI version, and prints, as JSON, its status, the messages logged
 during the call and, after an error, what the instance still accepts.
-usage: matrix_probe.py NAME UNZIPPED_FMU (NAME one of fmus.py's FMUs)"""
+usage, from tests/: python -m support.matrix_probe NAME UNZIPPED_FMU (NAME one of
+fmus.py's FMUs)"""
 
 import json
 import sys
 from pathlib import Path
 
-from fmus import FMUS, Fmu, open_minimum
-from matrix_calls import (
+from support.fmus import FMUS, Fmu, open_minimum
+from support.matrix_calls import (
     discard_rows,
     instantiate_rows,
     null_instance_rows,
@@ -17,8 +18,8 @@ from matrix_calls import (
     state_rule_rows,
     step_rows,
 )
-from matrix_fmi import Fmi2, dialect
-from matrix_rows import (
+from support.matrix_fmi import Fmi2, dialect
+from support.matrix_rows import (
     Row,
     combination_rows,
     read_variables,

@@ -5,7 +5,7 @@ import os
 import subprocess
 from pathlib import Path
 
-from checkout import BUILD, REPO
+from support.checkout import BUILD, REPO
 
 DRIVER = BUILD / "tests" / "c" / "pam_driver"
 SANITIZED_BUILD = REPO / "build-asan"

@@ -11,9 +11,9 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from fmus import BUILD, Fmu
-from matrix_probe import reach
-from matrix_rows import Row
+from support.fmus import BUILD, Fmu
+from support.matrix_probe import reach
+from support.matrix_rows import Row
 
 LINUX_MASTER = BUILD / "fmi_script"
 WIN64_MASTER = BUILD / "win64" / "fmi_script.exe"

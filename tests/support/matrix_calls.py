@@ -6,9 +6,9 @@ instantiation, a NULL instance, and parameters the solver cannot integrate."""
 import ctypes as C
 import math
 
-from fmus import BUDGET_STEP, Fmu
-from matrix_fmi import Fmi2
-from matrix_rows import Row, Var
+from support.fmus import BUDGET_STEP, Fmu
+from support.matrix_fmi import Fmi2
+from support.matrix_rows import Row, Var
 
 ERROR, DISCARD = 3, 2
 

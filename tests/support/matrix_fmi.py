@@ -12,7 +12,7 @@ import math
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-import raw_fmi as R2
+from support import raw_fmi as R2
 
 
 class Fmi2:
@@ -205,7 +205,7 @@ class Fmi2:
 
 
 def dialect(spec) -> Fmi2:
-    from matrix_fmi3 import Fmi3  # which builds on Fmi2
+    from support.matrix_fmi3 import Fmi3  # which builds on Fmi2
 
     return Fmi3() if spec.fmi == 3 else Fmi2()
 

@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from matrix_fmi import Fmi2, version_of, whole_candidates
+from support.matrix_fmi import Fmi2, version_of, whole_candidates
 
 ERROR = 3
 

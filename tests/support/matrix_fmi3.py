@@ -4,8 +4,8 @@ error and a discarded step leave."""
 
 import ctypes as C
 
-import raw_fmi3 as R3
-from matrix_fmi import Fmi2
+from support import raw_fmi3 as R3
+from support.matrix_fmi import Fmi2
 
 
 class Fmi3(Fmi2):

@@ -1,14 +1,31 @@
 """Run in a child process by test_fmu_state.py: steps pam.fmu to a point, serializes
 its FMU state into a file, then restores it and steps on, writing what it saw; the
-parent restores the same bytes in its own process. usage: state_probe.py UNZIPPED OUT"""
+parent restores the same bytes in its own process, on the same run (the constants and
+steps() here, which test_fmu_state.py shares). usage, from tests/:
+python -m support.state_probe UNZIPPED OUT"""
 
 import json
 import sys
 from pathlib import Path
 
-from fmi_host import Host
+import numpy as np
 from fmpy import read_model_description
-from test_fmu_state import AFTER, BEFORE, PARAMS, STEP, steps
+
+from support.fmi_host import OK, Host
+
+OUTPUTS = ("p2", "F2", "pS", "p12", "p22", "p1", "v", "v0", "mL", "m", "G_S", "G_1")
+STEP, BEFORE, AFTER = 1e-3, 100, 100
+# the sine valve has no discontinuity at the restore point, so that the continued run
+# keeps its CVODE history while the restored one restarts: the hard case
+PARAMS = {"waveform": 2}
+
+
+def steps(host: Host, t0: float, n: int, dt: float) -> np.ndarray:
+    rows = []
+    for k in range(n):
+        assert host.call("doStep", t0 + k * dt, dt) == OK, host.errors()
+        rows.append(host.get(OUTPUTS))
+    return np.array(rows)
 
 
 def main(unzipped: str, out: str) -> None:

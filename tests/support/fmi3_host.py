@@ -8,8 +8,8 @@ import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from pathlib import Path
 
-from fmus import FMUS, unzipped
-from raw_fmi3 import ELEMENTS, OK, Instance, Library, array, vrs
+from support.fmus import FMUS, unzipped
+from support.raw_fmi3 import ELEMENTS, OK, Instance, Library, array, vrs
 
 SETTERS = {"Float64": "SetFloat64", "Int32": "SetInt32", "Enumeration": "SetInt64",
            "UInt64": "SetUInt64", "Boolean": "SetBoolean"}

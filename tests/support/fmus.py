@@ -15,11 +15,11 @@ from dataclasses import dataclass, field
 from functools import cache
 from pathlib import Path
 
-from checkout import BUILD as DEFAULT_BUILD
-from checkout import REPO
 from fmpy import extract
 
 from pam.engine import fmu3_path, fmu_path, loop_fmu_path
+from support.checkout import BUILD as DEFAULT_BUILD
+from support.checkout import REPO
 
 # relative to the checkout, so that a child process in tests/ finds the same tree
 BUILD = REPO / os.environ.get("PAM_BUILD_DIR", DEFAULT_BUILD)

@@ -7,7 +7,7 @@ either version alike."""
 import ctypes as C
 from pathlib import Path
 
-from raw_fmi import Calls
+from support.raw_fmi import Calls
 
 OK, WARNING, DISCARD, ERROR = 0, 1, 2, 3
 
