@@ -5,17 +5,17 @@ independent integration of the documented equations by scipy."""
 
 import math
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 from fmpy import read_model_description
 from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
+from support.checkout import TESTS
 from support.fmi_host import OK, Host
 from support.fmus import BUILD, unzipped
 
-DATA = Path(__file__).parent / "data" / "muscle" / "dmsp10_250_force_map.csv"
+DATA = TESTS / "data" / "muscle" / "dmsp10_250_force_map.csv"
 P_A, L_N, G = 0.098e6, 0.25, 9.81
 DEFAULTS = {"M": 5.0, "c": 100.0, "kappa_max": 0.25, "D0": 0.01, "alpha0": 0.3808,
             "epsilon": 1.114, "F_e0": 40.2, "F_e1": 147.3, "kappa_e": 0.02366,

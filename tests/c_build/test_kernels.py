@@ -16,7 +16,7 @@ from pam.acoustics import bergh_tijdeman as bt
 from pam.acoustics import laminar_tube as ta
 from pam.acoustics import small_signal as ss
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 KERNELS = ROOT / "c_src" / "pam" / "pam_kernels.c"
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
 

@@ -30,8 +30,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
+from support.checkout import REPO
 
-ROOT = Path(__file__).resolve().parents[1]
 DOC = "docs/model.md"
 C_DIRS = ("c_src", "fmu")
 PHYSICS = "c_src/pam"
@@ -333,17 +333,17 @@ def test_labels_are_parsed(text, expected):
 
 
 def test_the_table_matches_the_code():
-    problems = check(ROOT)
+    problems = check(REPO)
     assert not problems, "\n".join(problems)
 
 
 def scratch_copy(tmp_path: Path) -> Path:
     for rel in (DOC, REF):
         (tmp_path / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / rel, tmp_path / rel)
-    for path in (p for d in C_DIRS for p in (ROOT / d).rglob("*.[ch]")):
-        (tmp_path / path.relative_to(ROOT)).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(path, tmp_path / path.relative_to(ROOT))
+        shutil.copy(REPO / rel, tmp_path / rel)
+    for path in (p for d in C_DIRS for p in (REPO / d).rglob("*.[ch]")):
+        (tmp_path / path.relative_to(REPO)).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(path, tmp_path / path.relative_to(REPO))
     return tmp_path
 
 
@@ -373,7 +373,7 @@ def append(path: Path, new: str) -> None:
     (lambda r: replace_once(r / DOC, "`_System.p_s` |", "`_System.p_sine` |"), "p_sine"),
 ])
 def test_a_wrong_label_fails(tmp_path, mutate, blamed):
-    baseline = set(check(ROOT))
+    baseline = set(check(REPO))
     root = scratch_copy(tmp_path)
     mutate(root)
     new = set(check(root)) - baseline
@@ -386,4 +386,4 @@ def test_a_wrong_reference_rate_fails(tmp_path):
     wrong, count = re.subn(r"(cL \* \(GS - GL\),[ \t]*)# eq\. \d+", r"\1# eq. 18", text)
     assert count, "reference.py no longer has the labelled rate cL * (GS - GL)"
     (root / REF).write_text(wrong, encoding="utf-8")
-    assert any("(p12)" in problem for problem in set(check(root)) - set(check(ROOT)))
+    assert any("(p12)" in problem for problem in set(check(root)) - set(check(REPO)))

@@ -7,11 +7,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.checkout import TESTS
 
 from pam.engine import fmu
 from pam.model import PAPER_CASES, full_params, simulate_reference
 
-DATA = Path(__file__).parent / "data"
+DATA = TESTS / "data"
 TRACES = sorted(DATA.glob("*.csv"))
 MODELS = (1, 2)
 WAVEFORMS = {"sine": {"waveform": 2}, "square": {"waveform": 1, "duty": 0.5}}
