@@ -6,6 +6,7 @@ lies outside the band the solver is given."""
 
 import numpy as np
 import pytest
+from support.jacobians import central_difference
 
 from pam.engine import core
 
@@ -46,19 +47,6 @@ def perturbed_state(params, speed, rng):
     return y
 
 
-def central_difference(params, t, y):
-    n = len(y)
-    jac = np.empty((n, n))
-    for j in range(n):
-        h = 1e-6 * max(abs(y[j]), 1e-2)
-        up, down = y.copy(), y.copy()
-        up[j] += h
-        down[j] -= h
-        rise = core.linearise(params, t, up)[1] - core.linearise(params, t, down)[1]
-        jac[:, j] = rise / (2 * h)
-    return jac
-
-
 @pytest.mark.parametrize("speed", sorted(SPEEDS))
 @pytest.mark.parametrize("friction,capacitance", WALLS)
 @pytest.mark.parametrize("layout", sorted(LAYOUTS))
@@ -67,7 +55,7 @@ def test_banded_jacobian_is_the_derivative(layout, friction, capacitance, speed)
                                 "waveform": 2}
     y = perturbed_state(params, SPEEDS[speed], np.random.default_rng(7))
     _, _, analytic = core.linearise(params, 0.3, y)
-    numeric = central_difference(params, 0.3, y)
+    numeric = central_difference(params, 0.3, y, floor=1e-2)
     scale = np.abs(numeric).max(axis=1, keepdims=True) + 1e-300
     np.testing.assert_allclose(analytic / scale, numeric / scale, atol=2e-6)
 

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 import pytest
-from test_core_jacobian import STATES_M1, central_difference
+from support.jacobians import STATES_M1, central_difference
 
 from pam.engine import core, fmu
 
