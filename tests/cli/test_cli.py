@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.installed import install_copy
 
 import pam.studies.plots
 from pam import __version__
@@ -347,19 +348,8 @@ def test_an_installed_copy_runs_from_anywhere(tmp_path):
     folder uses that copy's modules, FMU and core library, not the checkout's."""
     import json
     import os
-    import shutil
 
-    import pam
-
-    source = tmp_path / "source"  # a copy, so that the build leaves the checkout alone
-    shutil.copytree(Path(pam.__file__).parents[1], source,
-                    ignore=shutil.ignore_patterns("*.egg-info", "__pycache__", "build"))
-    site = tmp_path.resolve() / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index",
-                    "--no-build-isolation", "--target", str(site), str(source)],
-                   check=True, capture_output=True, text=True, cwd=tmp_path)
-    elsewhere = tmp_path / "elsewhere"
-    elsewhere.mkdir()
+    site, elsewhere = install_copy(tmp_path)
     env = {k: v for k, v in os.environ.items() if k not in ("PAM_FMU", "PAM_CORE_LIB")}
     env["PYTHONPATH"] = str(site)
     argv = ["simulate", "--stop-time", "0.02", "--out", "out"]

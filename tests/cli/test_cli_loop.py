@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy.util import read_csv
+from support.installed import install_copy
 
 from pam.cli import COMMANDS, main
 
@@ -197,19 +198,8 @@ def test_an_installed_copy_runs_the_loop_from_anywhere(tmp_path):
     """`pip install` (not editable) into a fresh folder: `pam loop` from another folder
     finds the three FMUs in that copy."""
     import os
-    import shutil
 
-    import pam
-
-    source = tmp_path / "source"
-    shutil.copytree(Path(pam.__file__).parents[1], source,
-                    ignore=shutil.ignore_patterns("*.egg-info", "__pycache__", "build"))
-    site = tmp_path.resolve() / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--no-index",
-                    "--no-build-isolation", "--target", str(site), str(source)],
-                   check=True, capture_output=True, text=True, cwd=tmp_path)
-    elsewhere = tmp_path / "elsewhere"
-    elsewhere.mkdir()
+    site, elsewhere = install_copy(tmp_path)
     env = {k: v for k, v in os.environ.items() if not k.startswith("PAM_")}
     env["PYTHONPATH"] = str(site)
     done = subprocess.run([sys.executable, "-m", "pam.cli", "loop", *QUICK, "--out", "out"],
