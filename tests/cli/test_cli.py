@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from support.cli import assert_refused
 from support.installed import install_copy
 
 import pam.studies.plots
@@ -199,14 +200,7 @@ BAD = [
 
 @pytest.mark.parametrize(("args", "message"), BAD, ids=[" ".join(a) for a, _ in BAD])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, args, message):
-    out = tmp_path / "out"
-    assert main([*args, "--out", str(out)]) == 2
-    captured = capsys.readouterr()
-    lines = captured.err.splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("pam: error: ") and message in lines[0]
-    assert "Traceback" not in captured.err and captured.out == ""
-    assert leftovers(tmp_path) == []
+    assert_refused(args, message, tmp_path, capsys)
 
 
 @pytest.mark.slow

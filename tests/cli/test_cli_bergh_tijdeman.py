@@ -8,6 +8,7 @@ runs short; docs/validation.md, section 10 has the converged study.
 
 import numpy as np
 import pytest
+from support.cli import assert_refused
 
 from pam.cli import main
 
@@ -100,11 +101,4 @@ BAD = [
 
 @pytest.mark.parametrize(("args", "message"), BAD, ids=[" ".join(a) for a, _ in BAD])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, args, message):
-    out = tmp_path / "out"
-    assert main(["bergh-tijdeman", *args, "--out", str(out)]) == 2
-    captured = capsys.readouterr()
-    lines = captured.err.splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("pam: error: ") and message in lines[0]
-    assert "Traceback" not in captured.err and captured.out == ""
-    assert list(tmp_path.iterdir()) == []
+    assert_refused(["bergh-tijdeman", *args], message, tmp_path, capsys)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from fmpy.util import read_csv
+from support.cli import assert_refused
 from support.installed import install_copy
 
 from pam.cli import COMMANDS, main
@@ -128,12 +129,7 @@ BAD = [
 
 @pytest.mark.parametrize(("args", "message"), BAD, ids=[" ".join(a) for a, _ in BAD])
 def test_bad_input_exits_2_with_one_line_and_writes_nothing(tmp_path, capsys, args, message):
-    assert main([*args, "--out", str(tmp_path / "out")]) == 2
-    captured = capsys.readouterr()
-    lines = captured.err.splitlines()
-    assert len(lines) == 1, captured.err
-    assert lines[0].startswith("pam: error: ") and message in lines[0], lines[0]
-    assert captured.out == "" and leftovers(tmp_path) == []
+    assert_refused(args, message, tmp_path, capsys)
 
 
 def test_bad_input_from_a_real_process(tmp_path):

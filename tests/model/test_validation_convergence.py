@@ -12,6 +12,7 @@ import os
 
 import numpy as np
 import pytest
+from support.cli import assert_refused
 
 from pam.cli import main
 from pam.engine import Executor, map_ordered
@@ -91,8 +92,4 @@ def test_pam_convergence_writes_table_and_plot(tmp_path, capsys):
     (["--periods", "0"], "--periods 0: must be at least 1"),
 ])
 def test_pam_convergence_rejects_bad_input(tmp_path, capsys, argv, message):
-    out = tmp_path / "bad"
-    assert main(["convergence", *argv, "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert message in err and err.count("\n") == 1
-    assert [p.name for p in tmp_path.iterdir()] == []
+    assert_refused(["convergence", *argv], message, tmp_path, capsys)

@@ -7,6 +7,7 @@ travels as a shock, faster than a). The same seen along the line in `pam profile
 
 import numpy as np
 import pytest
+from support.cli import assert_refused
 
 from pam.acoustics.line_modes import wave_speed
 from pam.cli import main
@@ -69,8 +70,4 @@ def test_pam_profile_shows_the_front_travel(tmp_path, capsys):
     (["--set", "G_from_mL=true"], "G_from_mL = true is not accepted"),
 ])
 def test_pam_profile_rejects_bad_input(tmp_path, capsys, argv, message):
-    out = tmp_path / "bad"
-    assert main(["profile", *argv, "--out", str(out)]) == 2
-    err = capsys.readouterr().err
-    assert message in err and err.count("\n") == 1
-    assert not out.exists() and [p.name for p in tmp_path.iterdir()] == []
+    assert_refused(["profile", *argv], message, tmp_path, capsys)
