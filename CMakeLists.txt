@@ -6,7 +6,8 @@
 # The include rules. A folder's files may include the headers of their own folder and
 # of the folders its row names (with what those may include), and no other: its
 # target's include directories are exactly those, and the configure step names any file
-# that includes another (cmake/layers.cmake; tests/test_c_layers.py shows both at work).
+# that includes another (cmake/layers.cmake; tests/architecture/test_c_layers.py shows
+# both at work).
 #
 #   folder            holds                                        may include
 #   c_src/fmi         the official FMI 2.0 and 3.0 headers         -

@@ -1,4 +1,5 @@
-"""Shared fixtures: the built FMU, its model description, an unpacked copy."""
+"""Shared fixtures, for the tests of every folder: the built FMU, its model description,
+an unpacked copy. tests/README.md maps the folders; tests/support holds the helpers."""
 
 import shutil
 from pathlib import Path

@@ -1,7 +1,7 @@
 /* The value references of fmu/muscle/modelDescription.xml, in one place: the table of
  * muscle_variables.c takes each variable's from here, and a test
- * (tests/test_model_description.py) checks every reference, type, causality and start
- * value of the XML against that table. */
+ * (tests/c_build/test_model_description.py) checks every reference, type, causality
+ * and start value of the XML against that table. */
 #ifndef MUSCLE_VR_H
 #define MUSCLE_VR_H
 

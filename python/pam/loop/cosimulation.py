@@ -353,7 +353,7 @@ def run_container_ssp(ssp: Path, stop_time: float, step: float) -> Trace:
 def run_core(ssp: Path, stop_time: float, step: float) -> Trace:
     """The SSD's parameter sets on the three units of the FMUs, stepped in one process
     by the same scheme and the container's clock (pam.loop.in_process): the trace equals
-    fmpy's SSP support's with that clock to the bit (tests/test_loop_core.py), at a
+    fmpy's SSP support's with that clock to the bit (tests/loop/test_loop_core.py), at a
     fraction of the cost, and without the FMUs."""
     from pam.loop.in_process import LoopCore
 

@@ -43,7 +43,7 @@ RETRIES = (2.0, 8.0)
 # 125 Hz, from a neighbour's orbit, it stopped 7.8 % off a long run's vibration on its
 # step alone; with the residual test below, from five starts, 0.25 to 1.0 % off at
 # 1e-6 and 0.02 to 0.16 % at 1e-8, the orbits' residuals 0.9e-3 to 1.9e-3 against
-# 0.4e-4 to 1.1e-4 (tests/test_loop_periodic.py)
+# 0.4e-4 to 1.1e-4 (tests/loop/test_loop_periodic.py)
 RTOL = 1e-8
 # Anderson also waits for the residual ||Phi(u) - u||: with the loop's slowest
 # multiplier mu at 0.97 to 0.99 a small accelerated step is no sign of being close, the
@@ -167,7 +167,7 @@ def run_point(task: Task) -> Positioning:
 def long_run(task: Task, rtol: float = RTOL) -> Positioning:
     """The reference for an orbit: the same loop run from rest for task.stop_time, the
     units in process (which equals the co-simulated FMUs to the bit at the same
-    tolerance: tests/test_loop_core.py) at the orbits' tolerance."""
+    tolerance: tests/loop/test_loop_core.py) at the orbits' tolerance."""
     loop = task.loop
     with LoopCore(loop.unit_values(), task.step, rtol) as units:
         trace = units.trajectory(round(task.stop_time / task.step))
