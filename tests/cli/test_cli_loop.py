@@ -69,7 +69,7 @@ def test_every_runner_gives_the_containers_trajectory(tmp_path, runner):
     for name in ("container", runner):
         assert main(["loop", "--runner", name, *QUICK, "--out", str(tmp_path / name)]) == 0
         traces[name] = read_csv(str(tmp_path / name / "loop.csv"))
-    # the tolerance of tests/test_loop_runners.py across clocks
+    # the tolerance of tests/loop/test_loop_runners.py across clocks
     assert np.abs(traces["container"]["x"] - traces[runner]["x"]).max() < 2e-6
 
 

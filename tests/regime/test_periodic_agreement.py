@@ -2,7 +2,7 @@
 shooting amplitudes agree with runs simulated to 10 s within 0.5 % and give the same
 verdicts. A few minutes on two cores (scripts/make_periodic_docs.py makes the same
 comparison for docs/periodic.md); the paper's cases and single points run fast in
-tests/test_periodic.py."""
+tests/regime/test_periodic.py."""
 
 import numpy as np
 import pytest
