@@ -1,8 +1,7 @@
-"""c_src/pam/pam_kernels.c: what scripts/fit_kernels.py writes, and the kernels it holds meet
-the script's stated accuracy, are passive, and reproduce Bergh and Tijdeman's response
+"""c_src/pam/pam_kernels.c: what tools/kernels.py writes, and the kernels it holds meet
+the tool's stated accuracy, are passive, and reproduce Bergh and Tijdeman's response
 when they stand in for the exact laminar functions."""
 
-import importlib.util
 import re
 import shutil
 import subprocess
@@ -15,22 +14,11 @@ import pytest
 from pam.acoustics import bergh_tijdeman as bt
 from pam.acoustics import laminar_tube as ta
 from pam.acoustics import small_signal as ss
+from tools import kernels as fk
 
 ROOT = Path(__file__).resolve().parents[1]
 KERNELS = ROOT / "c_src" / "pam" / "pam_kernels.c"
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
-
-
-def _load_script():
-    path = ROOT / "scripts" / "fit_kernels.py"
-    spec = importlib.util.spec_from_file_location("fit_kernels", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # dataclasses look their module up there
-    spec.loader.exec_module(module)
-    return module
-
-
-fk = _load_script()
 PROBLEMS = {p.name: p for p in fk.PROBLEMS}
 
 
@@ -41,11 +29,11 @@ def kernels():
 
 @pytest.mark.slow
 def test_file_is_what_the_script_writes(tmp_path):
-    """In a process of its own: the script fixes the BLAS threads before numpy loads."""
+    """In a process of its own: the tool fixes the BLAS threads before numpy loads."""
     out = tmp_path / "pam_kernels.c"
-    subprocess.run([sys.executable, str(ROOT / "scripts" / "fit_kernels.py"), "--output",
-                    str(out)], check=True, capture_output=True)
-    assert out.read_text() == KERNELS.read_text(), "run scripts/fit_kernels.py"
+    subprocess.run([sys.executable, "-m", "tools.kernels", "--output", str(out)], cwd=ROOT,
+                   check=True, capture_output=True)
+    assert out.read_text() == KERNELS.read_text(), "run .venv/bin/python -m tools.kernels"
 
 
 def test_file_declares_generated_and_all_three_kernels(kernels):

@@ -1,7 +1,8 @@
 """The package map of pam/__init__.py, as the imports have it: every module of every
 subpackage imports its own subpackage freely and, of the others, only those its
 subpackage's docstring says it may import (all before it in the map), through their
-public interface; scripts/ and bench/ use the public interfaces too."""
+public interface; the project's tooling (tools/) and the benchmark (bench/) use the public
+interfaces too."""
 
 import ast
 import importlib
@@ -15,7 +16,7 @@ REPO = ROOT.parents[1]
 # lowest first, as pam/__init__.py lists them
 PACKAGES = ["criteria", "orbits", "model", "engine", "regime", "acoustics", "studies", "loop",
             "cli"]
-CONSUMERS = ("scripts", "bench")  # above cli: every interface is theirs to use
+CONSUMERS = ("tools", "bench")  # above cli: every interface is theirs to use
 
 
 def _public(package: str) -> set[str]:
@@ -119,6 +120,6 @@ def test_modules_import_only_the_layers_above_them():
         for path in sorted((ROOT / package).rglob("*.py")):
             found += violations(path, package, allowed)
     for folder in CONSUMERS:
-        for path in sorted((REPO / folder).glob("*.py")):
+        for path in sorted((REPO / folder).rglob("*.py")):
             found += violations(path, None, set(PACKAGES))
     assert not found, "\n".join(found)

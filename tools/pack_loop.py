@@ -3,7 +3,7 @@ three FMUs the package ships, or the $PAM_FMU, $PAM_MUSCLE_FMU, $PAM_CONTROLLER_
 overrides) and build/loop.fmu, the same system as one container FMU made by fmpy from
 that SSD, which any FMI 2.0 co-simulation tool imports as one unit.
 
-    .venv/bin/python scripts/pack_loop.py [--out build] [--step 1e-4] [--set NAME=VALUE]
+    .venv/bin/python -m tools.pack_loop [--out build] [--step 1e-4] [--set NAME=VALUE]
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ The fit is deterministic (fixed grids and starts, no random numbers, one BLAS th
 every weight and rate rounded to SIGNIFICANT digits, see _rounded): running it again
 writes the same file.
 
-    python scripts/fit_kernels.py [--output PATH]
+    .venv/bin/python -m tools.kernels [--output PATH]
 """
 
 from __future__ import annotations
@@ -54,12 +54,10 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy import optimize  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))  # runnable without PYTHONPATH too
+from pam.acoustics import laminar_tube as ta  # noqa: E402
+from tools import REPO  # noqa: E402
 
-from pam.acoustics import laminar_tube as ta  # noqa: E402 (after the sys.path insert)
-
-OUTPUT = ROOT / "c_src" / "pam" / "pam_kernels.c"
+OUTPUT = REPO / "c_src" / "pam" / "pam_kernels.c"
 TARGET = 0.01  # maximum relative error of both measures over the band
 MAX_TERMS = 16  # PAM_KERNEL_MAX_TERMS
 # Terms fitted beyond the chosen count. None: those fits are not reproducible across

@@ -5,7 +5,7 @@ Model 2, with its sine waveform and with the square waveform (duty 0.5).
 t = 0..0.5 s on a 1e-3 s grid; columns time,p2,F2; '#' header lines carry
 the provenance. Read back with numpy.loadtxt(path, delimiter=",").
 
-    PYTHONPATH=python python scripts/make_traces.py [out_dir]
+    .venv/bin/python -m tools.traces [out_dir]
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 import scipy
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))  # runnable without PYTHONPATH too
+from pam.model import PAPER_CASES, full_params, simulate_reference
+from tools import REPO
 
 T_OUT = np.linspace(0.0, 0.5, 501)
 METHOD, RTOL = "Radau", 1e-10
@@ -28,8 +28,6 @@ WAVEFORM_NAMES = {1: "square", 2: "sine", 3: "direct"}
 
 def runs() -> list[tuple[str, dict[str, float]]]:
     """(file stem, parameter overrides) for every trace."""
-    from pam.model import PAPER_CASES  # after the sys.path insert above
-
     out = []
     for case, over in PAPER_CASES.items():
         variants = [dict(over), {**over, "waveform": 1, "duty": 0.5}]
@@ -59,9 +57,7 @@ def header(stem: str, full: dict[str, float]) -> str:
 
 
 def main(argv: list[str]) -> int:
-    from pam.model import full_params, simulate_reference
-
-    out_dir = Path(argv[1]) if len(argv) > 1 else ROOT / "tests" / "data"
+    out_dir = Path(argv[1]) if len(argv) > 1 else REPO / "tests" / "data"
     out_dir.mkdir(parents=True, exist_ok=True)
     for stem, prm in runs():
         res = simulate_reference(prm, T_OUT, rtol=RTOL, method=METHOD)
