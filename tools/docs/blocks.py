@@ -1,17 +1,19 @@
-"""The sections of docs/validation.md that scripts other than make_validation_docs.py
-write. Each sits between markers naming it and its script; a script replaces its own
-block, and make_validation_docs.py keeps every block when it re-renders the page, so
-that no script's section is lost to another's run. Blocks follow the page's own
-sections, in ORDER."""
+"""The marked blocks of a page: the sections of docs/validation.md (and of
+docs/closed-loop.md) that a family other than the page's own writes. Each sits between
+markers naming it and its writer; a family replaces its own block, and the validation
+family keeps every block when it renders the page again, so that no family's section is
+lost to another's run. Blocks follow the page's own sections, in ORDER."""
 
 from __future__ import annotations
 
 import re
-from pathlib import Path
+
+from tools.docs.templating import environment
 
 ORDER = ("bergh-tijdeman", "orifice-laws", "ablation")
 _BLOCK = re.compile(r"<!-- begin: (?P<name>[\w-]+) .*? -->\n.*?<!-- end: (?P=name) -->\n",
                     re.DOTALL)
+_MARKED = environment(__file__).get_template("block.md.j2")
 
 
 def blocks(text: str) -> dict[str, str]:
@@ -32,10 +34,8 @@ def keep(rendered: str, old: str) -> str:
     return assemble(rendered, blocks(old))
 
 
-def write(doc: Path, name: str, script: str, markdown: str) -> None:
-    """Replaces block `name` of `doc` (written by `script`) with `markdown`."""
-    page = doc.read_text() if doc.exists() else ""
+def replace(page: str, name: str, writer: str, markdown: str) -> str:
+    """`page` with block `name` (written by `writer`) now holding `markdown`."""
     found = blocks(page)
-    found[name] = (f"<!-- begin: {name} (written by {script}; edit the script, not this "
-                   f"block) -->\n{markdown.rstrip()}\n<!-- end: {name} -->\n")
-    doc.write_text(assemble(page, found))
+    found[name] = _MARKED.render(name=name, writer=writer, markdown=markdown.rstrip())
+    return assemble(page, found)

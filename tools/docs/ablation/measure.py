@@ -1,4 +1,6 @@
-"""Regenerates docs/figures/ablation/: what each new piece of physics changes in the
+"""The ablation's measurements, each written to docs/figures/ablation/ as soon as it is
+made (one CSV per scan and fidelity level, cases_*.csv, runs.json with the wall times),
+so that an interrupted run resumes: what each new piece of physics changes in the
 amplitude of p2 and in the undesirable PWM frequencies (Model 1 against Model 2, as
 `pam scan` decides them), for the paper's cases and for a scan of n at the Fig. 4b
 geometry (the defaults), by model fidelity:
@@ -9,39 +11,28 @@ geometry (the defaults), by model fidelity:
   (d) (c) with choked ISO 6358 orifices, b = 0.3, C converted from (d, zeta);
   (e) (d) with a 2 ms valve (t_open = t_close = 2 ms).
 
-    .venv/bin/python scripts/make_ablation.py [--workers 2] [--waveform sine square]
-        [--points 200] [--regime periodic] [--resume] [--render-only]
-
-Every result is written as soon as it is measured (one CSV per scan and fidelity level,
-cases.csv, runs.json with the wall times), so --resume continues an interrupted run.
 Not run in CI: the full-option scans take from tens of minutes (sine) to hours (square)
-on two cores. The figures and the section of docs/validation.md are drawn by
-ablation_report.py from these files.
+on two cores.
 """
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import json
 import math
 import pickle
-import sys
 import time
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-
-from pam.criteria import Comparison, Periodic, RepeatRule  # noqa: E402
-from pam.engine import Executor, core, map_ordered, params  # noqa: E402
-from pam.model import PAPER_CASES  # noqa: E402
-from pam.orbits import Options  # noqa: E402
-from pam.regime import LongJob, Settings, run_long  # noqa: E402
-from pam.studies import (  # noqa: E402
+from pam.criteria import Comparison, Periodic, RepeatRule
+from pam.engine import Executor, core, map_ordered, params
+from pam.model import PAPER_CASES
+from pam.orbits import Options
+from pam.regime import LongJob, Settings, run_long
+from pam.studies import (
     ScanResult,
     Sides,
     compare_many,
@@ -49,46 +40,19 @@ from pam.studies import (  # noqa: E402
     scan_pairs,
     write_columns,
 )
-
-OUT = REPO / "docs" / "figures" / "ablation"
-WAVEFORMS = {"sine": 2, "square": 1}
-SEGMENTS = 32
-# ISO 6358's reference state, as the core converts with it (fmu/pam/pam_variables.c)
-RHO0, T0 = 1.185, 293.15
-# a solenoid valve's critical pressure ratio: the value of SMC's worked example of the
-# ISO 6358 flow characteristics of its solenoid valves (C = 2 dm3/(s.bar), b = 0.3),
-# below the 0.528 of an ideal nozzle because a valve loses total pressure before its
-# throat
-B_VALVE = 0.3
-SWITCHING = 2e-3  # s, a fast direct-acting solenoid valve of this size
-# s simulated where shooting finds no orbit: the slowest multiplier met with the wall
-# memories, 0.98 per period, has decayed to 3e-4 by then at 100 Hz (1e-7 at 200 Hz),
-# and the run's last two periods must still repeat to the rule's 0.5 % to count
-FALLBACK = 4.0
-# the widest line FALLBACK is set for: the slowest thermal term relaxes in R^2/(alpha*j0^2)
-# (docs/model.md section 18.2), so a line twice as wide needs a run four times as long
-# (fig6a/b's 40 mm bladder: 64 s, where 4 s would leave 78 % of its initial offset)
-FALLBACK_D = 0.01
-# an orbit whose sampled period ends this far from where it began (1e5 Pa, 1 m/s, max
-# norm) is not taken: measured at level (c), 82-102 Hz, sides at or below 0.03 agreed with
-# 4 s runs within 0.12 % in amplitude, while Anderson's step criterion had stopped on
-# others at 0.18-28 that were 0.5-14 % off (a cold start far from the wall's thermal
-# state, slow multipliers 0.97-0.99) or reported a subharmonic that the runs do not show
-RESIDUAL_GATE = 0.03
-COLD_START = 1.0  # s simulated before shooting starts cold (settings_for)
-CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
-LEVELS = ("a", "b", "c", "d", "e")
-LABELS = {"a": "(a) the paper's one-cell models",
-          "b": "(b) converged lines, the paper's laws",
-          "c": "(c) + unsteady friction and wall heat",
-          "d": f"(d) + choked ISO 6358 orifices, b = {B_VALVE:g}",
-          "e": f"(e) + valve switching {1e3 * SWITCHING:g} ms"}
-
-
-def iso_conductance(d: float, zeta: float, gas_constant: float) -> float:
-    """C (m3/(s.Pa)) whose ISO 6358 forward flow with b = 0 is the paper's orifice law
-    of diameter d and resistance zeta: C = (pi d^2/4)/(rho0 sqrt(zeta R T0))."""
-    return (math.pi * d * d / 4.0) / (RHO0 * math.sqrt(zeta * gas_constant * T0))
+from tools.docs.ablation.settings import (
+    B_VALVE,
+    CASES,
+    COLD_START,
+    LEVELS,
+    RESIDUAL_GATE,
+    SEGMENTS,
+    SWITCHING,
+    WAVEFORMS,
+    fallback_seconds,
+    iso_conductance,
+    levels_for,
+)
 
 
 def level(name: str, base: Mapping[str, float]) -> tuple[dict[str, float], Sides]:
@@ -107,12 +71,6 @@ def level(name: str, base: Mapping[str, float]) -> tuple[dict[str, float], Sides
         common |= {"t_open": SWITCHING, "t_close": SWITCHING}
     return common, ({"model": 1, "N_L": SEGMENTS, "N_0": SEGMENTS},
                     {"model": 2, "N_L": SEGMENTS})
-
-
-def levels_for(waveform: str) -> tuple[str, ...]:
-    """The switching time acts on the square PWM only (the sine is a prescribed valve
-    pressure): with the sine, (e) is (d) and is not run again."""
-    return LEVELS if waveform == "square" else LEVELS[:-1]
 
 
 def _record(out: Path, key: str, entry: dict) -> None:
@@ -188,12 +146,6 @@ def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Setting
                      strict=True))
     return [Comparison(again.get((i, 0), c.a), again.get((i, 1), c.b), c.near_zero)
             for i, c in enumerate(found)]
-
-
-def fallback_seconds(pair: tuple[Mapping[str, float], Mapping[str, float]]) -> float:
-    """FALLBACK, scaled with the square of the pair's widest line over FALLBACK_D."""
-    widest = max(params.full(side)[name] for side in pair for name in ("D_L", "D0"))
-    return FALLBACK * max(1.0, (widest / FALLBACK_D) ** 2)
 
 
 def settings_for(regime: str) -> Settings:
@@ -319,45 +271,21 @@ def convergence(out: Path, where: Executor, settings: Settings) -> None:
     _record(out, "convergence", {"wall_s": time.perf_counter() - began})
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--waveform", nargs="+", choices=tuple(WAVEFORMS),
-                        default=list(WAVEFORMS))
-    parser.add_argument("--points", type=int, default=200)
-    parser.add_argument("--levels", nargs="+", choices=LEVELS, default=list(LEVELS),
-                        help="the fidelity levels whose scans are run")
-    parser.add_argument("--regime", choices=("simulate", "periodic"), default="periodic",
-                        help="how the scans reach the periodic regime (pam scan --regime); "
-                             "the committed results are by shooting")
-    parser.add_argument("--out", type=Path, default=OUT)
-    parser.add_argument("--resume", action="store_true",
-                        help="keep the CSVs already written, run the others")
-    parser.add_argument("--render-only", action="store_true",
-                        help="only redraw the figures and the section from the CSVs")
-    args = parser.parse_args()
-    out = args.out
-    out.mkdir(parents=True, exist_ok=True)
-    if not args.render_only:
-        orifice_flows(out)
-        if not (args.resume and (out / "reynolds.csv").exists()):
-            reynolds(out)
-        where = Executor(args.workers)
-        values = [float(v) for v in np.linspace(5.0, 200.0, args.points)]
-        for waveform in args.waveform:
-            if not (args.resume and (out / f"cases_{waveform}.csv").exists()):
-                run_cases(out, waveform, where, settings_for(args.regime), args.resume)
-            for name in levels_for(waveform):
-                if name in args.levels and not (
-                        args.resume and (out / f"scan_{waveform}_{name}.csv").exists()):
-                    run_scan(out, waveform, name, values, where,
-                             settings_for(args.regime), args.resume)
-        if not (args.resume and (out / "convergence.csv").exists()):
-            convergence(out, where, settings_for(args.regime))
-    from ablation_report import render
-
-    render(out)
-
-
-if __name__ == "__main__":
-    main()
+def run(out: Path, workers: int, waveforms: list[str], points: int, levels: list[str],
+        regime: str, resume: bool) -> None:
+    """Every measurement of the section into `out`; with `resume`, those whose files are
+    written already are kept (the scans and cases resume from their last whole chunk)."""
+    orifice_flows(out)
+    if not (resume and (out / "reynolds.csv").exists()):
+        reynolds(out)
+    where = Executor(workers)
+    values = [float(v) for v in np.linspace(5.0, 200.0, points)]
+    for waveform in waveforms:
+        if not (resume and (out / f"cases_{waveform}.csv").exists()):
+            run_cases(out, waveform, where, settings_for(regime), resume)
+        for name in levels_for(waveform):
+            if name in levels and not (
+                    resume and (out / f"scan_{waveform}_{name}.csv").exists()):
+                run_scan(out, waveform, name, values, where, settings_for(regime), resume)
+    if not (resume and (out / "convergence.csv").exists()):
+        convergence(out, where, settings_for(regime))
