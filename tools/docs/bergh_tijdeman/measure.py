@@ -1,12 +1,8 @@
 """Measures docs/validation.md, section 10: the C core's small-signal response of a tube
 ending in a volume against Bergh and Tijdeman's analytic one, over geometries spanning
 shear wave numbers of about 1 to 60 at the resonances and volume ratios from near zero
-to several, and the same ratio in the time domain through pam.fmu.
-
-    .venv/bin/python scripts/make_bergh_tijdeman.py [--render-only]
-
-Writes docs/figures/bergh_tijdeman/results.json and the CSV of every response, then
-bergh_tijdeman_report.py draws the figures and the section. A few minutes on one core.
+to several, and the same ratio in the time domain through pam.fmu. Writes the CSV of
+every response into docs/figures/bergh_tijdeman/ and returns what results.json holds.
 
 What each comparison isolates (the errors multiply: core/exact = core/kernels x
 kernels/exact):
@@ -23,57 +19,32 @@ kernels/exact):
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import json
 import platform
-import sys
 import time
 from collections.abc import Mapping
-from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-
-import fit_kernels  # noqa: E402
-
-from pam.acoustics import bergh_tijdeman as bt  # noqa: E402
-from pam.acoustics import laminar_tube as ta  # noqa: E402
-from pam.acoustics import small_signal as ss  # noqa: E402
-from pam.acoustics import tube_response as tr  # noqa: E402
-from pam.studies import write_columns  # noqa: E402
-
-OUT = REPO / "docs" / "figures" / "bergh_tijdeman"
-RESULTS = OUT / "results.json"
-# name: (L m, D mm, Vv/Vt, p_m Pa); the narrow ones are overdamped (no resonance peak)
-GEOMETRIES: dict[str, tuple[float, float, float, float]] = {
-    "G1": (1.0, 0.3, 0.15, 1e5),
-    "G2": (1.0, 0.6, 1.0, 1e5),
-    "G3": (1.0, 1.0, 0.01, 1e5),
-    "G4": (1.0, 1.5, 0.15, 1e5),
-    "G5": (1.0, 1.5, 3.0, 1e5),
-    "G6": (1.0, 3.0, 1.0, 1e5),
-    "G7": (0.25, 3.0, 5.0, 1e5),
-    "G8": (1.0, 6.0, 0.01, 1e5),
-    "G9": (1.0, 6.0, 3.0, 1e5),
-    "G10": (1.0, 10.0, 0.15, 1e5),
-    "G11": (1.0, 10.0, 1.0, 1e5),
-    "G12": (2.0, 10.0, 1.0, 3e5),  # the FMU's default pipeline at 3 bar
-}
-N_LIST = (32, 64, 128, 256)
-N_USED = 128
-QUASI = ((1, 1), (1, 2), (2, 1), (2, 2))  # (friction, capacitance)
-# time domain, through the engine: the geometries, and where (half the first reference
-# peak's frequency, then the three peaks)
-CHECKS = (("G4", 64), ("G11", 64), ("G5", 64))
-# delta/p_m of the spot checks: small enough that the tube's Reynolds number stays below
-# 2300, where the core's friction laws turn turbulent (NONLINEAR measures where that is)
-SMALL = 2e-4
-NONLINEAR = (("G4", 64, (0.002, 0.01, 0.02, 0.05, 0.1)),
-             ("G11", 64, (1e-4, 6e-4, 1e-3, 2e-3, 1e-2)))
-ENGINE = "fmu"
+from pam.acoustics import bergh_tijdeman as bt
+from pam.acoustics import laminar_tube as ta
+from pam.acoustics import small_signal as ss
+from pam.acoustics import tube_response as tr
+from pam.studies import write_columns
+from tools import kernels
+from tools.docs.bergh_tijdeman.settings import (
+    CHECKS,
+    ENGINE,
+    GEOMETRIES,
+    N_LIST,
+    N_USED,
+    NONLINEAR,
+    OUT,
+    QUASI,
+    RESULTS,
+    SMALL,
+)
 
 
 def geometry(name: str) -> tuple[tr.Geometry, float]:
@@ -84,9 +55,9 @@ def geometry(name: str) -> tuple[tr.Geometry, float]:
 
 def kernel_physics() -> dict[str, bt.Transfer]:
     """The core's kernels as Bergh and Tijdeman's transfer functions."""
-    kernels = fit_kernels.parse((REPO / "c_src" / "pam" / "pam_kernels.c").read_text())
-    wz, nz = kernels["PAM_KERNEL_ZIELKE"]
-    wt, nt = kernels["PAM_KERNEL_THERMAL"]
+    fitted = kernels.parse(kernels.OUTPUT.read_text())
+    wz, nz = fitted["PAM_KERNEL_ZIELKE"]
+    wt, nt = fitted["PAM_KERNEL_THERMAL"]
 
     def impedance(s: np.ndarray) -> np.ndarray:
         return ta.impedance_from_weighting(ta.exp_sum_laplace(wz, nz, s), s)
@@ -189,36 +160,25 @@ def spot_checks(geometries: Mapping[str, dict]) -> list[dict]:
     return rows
 
 
-def main() -> None:
-    from bergh_tijdeman_report import render
-
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--render-only", action="store_true",
-                        help="re-render the figures and the section from results.json")
-    parser.add_argument("--checks-only", action="store_true",
-                        help="redo the time-domain checks only, keep the rest")
-    args = parser.parse_args()
-    OUT.mkdir(parents=True, exist_ok=True)
-    if args.checks_only:
-        data = json.loads(RESULTS.read_text())
-        began = time.perf_counter()
-        data["checks"] = spot_checks(data["geometries"])
-        data["check_seconds"] = time.perf_counter() - began
-        RESULTS.write_text(json.dumps(_nan_free(data), indent=1))
-    elif not args.render_only:
-        began = time.perf_counter()
-        physics = kernel_physics()
-        geometries = {name: measure_geometry(name, physics) for name in GEOMETRIES}
-        data = {"when": datetime.datetime.now(datetime.timezone.utc).isoformat(
-            timespec="seconds"), "machine": f"{platform.machine()}",
-            "n_used": N_USED, "engine": ENGINE, "geometries": geometries}
-        data["seconds"] = time.perf_counter() - began
-        began = time.perf_counter()
-        data["checks"] = spot_checks(geometries)
-        data["check_seconds"] = time.perf_counter() - began
-        RESULTS.write_text(json.dumps(_nan_free(data), indent=1))
-    render(json.loads(RESULTS.read_text()))
+def run() -> dict:
+    """Every response and check: what results.json holds."""
+    began = time.perf_counter()
+    physics = kernel_physics()
+    geometries = {name: measure_geometry(name, physics) for name in GEOMETRIES}
+    data = {"when": datetime.datetime.now(datetime.timezone.utc).isoformat(
+        timespec="seconds"), "machine": f"{platform.machine()}",
+        "n_used": N_USED, "engine": ENGINE, "geometries": geometries}
+    data["seconds"] = time.perf_counter() - began
+    return checks(data)
 
 
-if __name__ == "__main__":
-    main()
+def checks(data: dict) -> dict:
+    """`data` with its time-domain checks made again."""
+    began = time.perf_counter()
+    data["checks"] = spot_checks(data["geometries"])
+    data["check_seconds"] = time.perf_counter() - began
+    return data
+
+
+def save(data: dict) -> None:
+    RESULTS.write_text(json.dumps(_nan_free(data), indent=1))

@@ -1,31 +1,31 @@
-"""The figures and section 10 of docs/validation.md, drawn from what
-make_bergh_tijdeman.py measured (docs/figures/bergh_tijdeman/results.json).
+"""Section 10 of docs/validation.md and its figures, from what the Bergh–Tijdeman
+measurement wrote (docs/figures/bergh_tijdeman/results.json and a CSV per geometry);
+the prose is in templates/.
 
-    .venv/bin/python scripts/make_bergh_tijdeman.py --render-only
+    .venv/bin/python -m tools.docs.bergh_tijdeman --render-only
 """
 
 from __future__ import annotations
 
-import sys
+import json
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
+from tools import REPO
+from tools.docs import blocks
+from tools.docs.bergh_tijdeman import values
+from tools.docs.bergh_tijdeman.settings import DOC, GEOMETRIES, OUT, RESULTS, WRITER
+from tools.docs.bergh_tijdeman.words import words
+from tools.docs.figures import canvas
+from tools.docs.templating import environment
 
-import doc_blocks  # noqa: E402
-from bergh_tijdeman_text import section  # noqa: E402
-from make_bergh_tijdeman import GEOMETRIES, OUT  # noqa: E402
-
-DOC = REPO / "docs" / "validation.md"
+TEMPLATES = environment(__file__)
 
 
 def _grid(width: float, height: float) -> tuple[Figure, np.ndarray]:
-    fig = Figure(figsize=(width, height))
-    FigureCanvasAgg(fig)
+    fig = canvas(width, height)
     return fig, fig.subplots(3, 4).ravel()
 
 
@@ -34,7 +34,7 @@ def _title(name: str, g: dict) -> str:
             f"{g['p_mean'] / 1e5:g} bar")
 
 
-def figures(data: dict) -> None:
+def _responses(data: dict, into: Path) -> None:
     n_used = data["n_used"]
     fig, axes = _grid(15, 9.5)
     for ax, (name, g) in zip(axes, data["geometries"].items(), strict=True):
@@ -55,8 +55,11 @@ def figures(data: dict) -> None:
     for ax in axes[::4]:
         ax.set_ylabel("|p2/p12|", fontsize=8)
     fig.tight_layout()
-    fig.savefig(OUT / "responses.png", dpi=110, format="png")
+    fig.savefig(into / "responses.png", dpi=110, format="png")
 
+
+def _errors(data: dict, into: Path) -> None:
+    n_used = data["n_used"]
     fig, axes = _grid(15, 9.5)
     for ax, (name, g) in zip(axes, data["geometries"].items(), strict=True):
         c = np.genfromtxt(OUT / f"{name}.csv", delimiter=",", names=True)
@@ -79,13 +82,42 @@ def figures(data: dict) -> None:
     for ax in axes[::4]:
         ax.set_ylabel("|H|/|H_exact| - 1, %", fontsize=8)
     fig.tight_layout()
-    fig.savefig(OUT / "errors.png", dpi=110, format="png")
+    fig.savefig(into / "errors.png", dpi=110, format="png")
 
 
-def render(data: dict) -> None:
+def load() -> dict:
+    """results.json, refused if it lacks a geometry of the settings."""
+    data = json.loads(RESULTS.read_text())
     missing = set(GEOMETRIES) - set(data["geometries"])
     if missing:
         raise SystemExit(f"results.json lacks {sorted(missing)}: run the measurement")
-    figures(data)
-    doc_blocks.write(DOC, "bergh-tijdeman", "scripts/make_bergh_tijdeman.py", section(data))
+    return data
+
+
+def section(data: dict) -> str:
+    n_list, convergence = values.convergence_rows(data)
+    tables = {"geometries": values.geometry_rows(data), "results": values.result_rows(data),
+              "n_list": n_list, "convergence": convergence,
+              "quasi": values.quasi_rows(data), "decomposition": values.decomposition_rows(data),
+              "checks": values.check_rows(data)}
+    return TEMPLATES.get_template("section.md.j2").render(
+        words(data), tables=tables, options=list(values.OPTIONS.values()))
+
+
+def documents() -> dict[Path, str]:
+    """The page as it is with the family's block rendered anew from results.json."""
+    page = DOC.read_text() if DOC.exists() else ""
+    return {DOC: blocks.replace(page, "bergh-tijdeman", WRITER, section(load()))}
+
+
+def draw(into: Path = OUT) -> None:
+    data = load()
+    _responses(data, into)
+    _errors(data, into)
+
+
+def write() -> None:
+    draw()
+    for path, text in documents().items():
+        path.write_text(text)
     print(f"wrote {DOC.relative_to(REPO)} (section 10) and {OUT.relative_to(REPO)}/")
