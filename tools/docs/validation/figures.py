@@ -1,30 +1,22 @@
-"""The figures of docs/validation.md, drawn from the measured results (results.json)
-that make_validation_docs.py writes."""
+"""The figures of docs/validation.md, sections 1-7, drawn from what the validation's
+measurement wrote (results.json and front.csv)."""
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import SymLogNorm
 from matplotlib.figure import Figure
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-
-from make_validation_docs import (  # noqa: E402
-    CONVERGED,
-    MAP_L0,
-    MAP_N,
-    OUT,
-)
-
-from pam.studies import plots  # noqa: E402
+from pam.studies import plots
+from tools.docs.figures import canvas
+from tools.docs.validation.settings import CONVERGED, MAP_L0, MAP_N, OUT
 
 
-def figures(data: dict) -> None:
+def figures(data: dict, into: Path) -> None:
+    """Every figure the page shows but the profiles (measure.profiles draws those), into
+    `into`."""
     for case, table in data["convergence"].items():
         series = {}
         for key, label in [("M1 iso doc", "Model 1, isothermal (N_L = N_0 = N)"),
@@ -32,7 +24,7 @@ def figures(data: dict) -> None:
                            ("M2 iso doc", "Model 2, isothermal (N_L = N)"),
                            ("M2 adi doc", "Model 2, adiabatic")]:
             series[label] = (table[key]["N"], table[key]["amplitude"])
-        plots.convergence(series, {}, OUT / f"convergence_{case}.png",
+        plots.convergence(series, {}, into / f"convergence_{case}.png",
                           title=f"{case}: amplitude of p2 in the periodic regime against N "
                           "(N = 1: the paper's models)")
     fig, axes = _figure(1, 1, (7, 4))
@@ -49,7 +41,7 @@ def figures(data: dict) -> None:
     ax.set_title("1 % pressure step into the lossless pipeline test line", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    _save(fig, OUT / "front.png")
+    _save(fig, into / "front.png")
     scan = data["frequency_scan"]
     fig, axes = _figure(1, 1, (8, 4.5))
     ax = axes[0]
@@ -62,13 +54,12 @@ def figures(data: dict) -> None:
     ax.set_title("Fig. 4b geometry (L = L0 = 2 m), sine valve pressure", fontsize=10)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
-    _save(fig, OUT / "frequency_scan.png")
-    _map_figure(data["maps"])
+    _save(fig, into / "frequency_scan.png")
+    _map_figure(data["maps"], into)
 
 
 def _figure(rows: int, cols: int, size: tuple[float, float]) -> tuple[Figure, list]:
-    fig = Figure(figsize=size)
-    FigureCanvasAgg(fig)
+    fig = canvas(*size)
     return fig, list(np.atleast_1d(fig.subplots(rows, cols)).ravel())
 
 
@@ -77,7 +68,7 @@ def _save(fig: Figure, path: Path) -> None:
     fig.savefig(path, dpi=120, format="png")
 
 
-def _map_figure(maps: dict) -> None:
+def _map_figure(maps: dict, into: Path) -> None:
     names = ["paper", "converged"]
     values = np.concatenate([np.ravel(maps[k]["divergence"]) for k in names])
     values = values[np.isfinite(values)]
@@ -101,4 +92,4 @@ def _map_figure(maps: dict) -> None:
         ax.set_ylabel("bladder length L0, m")
         ax.set_title(titles[name], fontsize=9)
     fig.colorbar(mesh, ax=axes, label="divergence (A1 - A2)/A2, % (contour: |divergence| = 50 %)")
-    fig.savefig(OUT / "resonance_map.png", dpi=120, format="png", bbox_inches="tight")
+    fig.savefig(into / "resonance_map.png", dpi=120, format="png", bbox_inches="tight")

@@ -1,15 +1,11 @@
-"""Regenerates the measured numbers and figures of docs/validation.md.
-
-    .venv/bin/python scripts/make_validation_docs.py [--workers 2] [--render-only]
-
-Every number in docs/validation.md comes from docs/figures/validation/results.json,
-which this script writes (--render-only re-renders the Markdown from it); figures and
-CSVs go beside it. It takes a few minutes on two cores.
+"""The validation's measurements: every number of docs/validation.md, sections 1-9, into
+docs/figures/validation/results.json (a step at a time, so that a run resumes), and the
+CSVs of the figures and the two profile figures (drawn from runs) beside it. A few
+minutes on two cores.
 """
 
 from __future__ import annotations
 
-import argparse
 import datetime
 import json
 import math
@@ -18,35 +14,31 @@ import platform
 import subprocess
 import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-
-from pam.acoustics import line_modes as M  # noqa: E402
-from pam.criteria import Comparison, RepeatRule  # noqa: E402
-from pam.engine import Executor, core, core_library, map_ordered, params  # noqa: E402
-from pam.model import PAPER_CASES  # noqa: E402
-from pam.regime import Job, Settings, timed_job  # noqa: E402
-from pam.studies import MapResult, compare_many, profile, write_columns  # noqa: E402
-from pam.studies import validation as V  # noqa: E402
-
-OUT = REPO / "docs" / "figures" / "validation"
-RESULTS = OUT / "results.json"
-DOC = REPO / "docs" / "validation.md"
-CASES = [c for c in PAPER_CASES if c != "fig5b"]  # fig5b has fig4b's parameters
-N_LIST = [1, 2, 4, 8, 16, 32, 64]
-N_EXTRA = 128  # Model 1, isothermal only: the check beyond 64
-# the one periodic rule, tightened for the docs and sampled 512 times a period; the CI
-# test and every subcommand use its defaults
-DOC_RULE = RepeatRule(rel_change=0.002, periods=3, cap=3.0, samples=512)
-CI_RULE = RepeatRule()
-MAP_N = [float(x) for x in np.geomspace(5.0, 200.0, 15)]
-MAP_L0 = [float(x) for x in np.linspace(0.5, 4.0, 8)]
-SCAN_N = [float(x) for x in np.geomspace(5.0, 200.0, 41)]
-CONVERGED = 32  # the map's "converged" segment count
+from pam.acoustics import line_modes as M
+from pam.criteria import Comparison
+from pam.engine import Executor, core, core_library, map_ordered, params
+from pam.model import PAPER_CASES
+from pam.regime import Job, Settings, timed_job
+from pam.studies import MapResult, compare_many, profile, write_columns
+from pam.studies import validation as V
+from tools import REPO
+from tools.docs.validation.settings import (
+    CASES,
+    CI_RULE,
+    CONVERGED,
+    DOC_RULE,
+    MAP_L0,
+    MAP_N,
+    N_EXTRA,
+    N_LIST,
+    OUT,
+    RESULTS,
+    SCAN_N,
+    TEST_FILES,
+)
 
 
 def configs(case: str) -> dict[str, dict[str, float]]:
@@ -218,11 +210,6 @@ def conservation() -> dict[str, float]:
     return out
 
 
-TEST_FILES = ["test_validation_resonance.py", "test_validation_front.py",
-              "test_validation_convergence.py", "test_validation_conservation.py",
-              "test_segments_fmu.py"]
-
-
 def test_times() -> dict[str, list]:
     """[wall seconds, pytest's last line] of each validation test file."""
     out = {}
@@ -272,28 +259,7 @@ def _commit() -> str:
     return head + (" + uncommitted changes in c_src or fmu" if included else "")
 
 
-def main() -> None:
-    import doc_blocks
-    from validation_figures import figures
-    from validation_report import render
-
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
-    parser.add_argument("--render-only", action="store_true",
-                        help="re-render the figures and the Markdown from results.json")
-    parser.add_argument("--resume", action="store_true",
-                        help="keep the steps already in results.json, run the others")
-    args = parser.parse_args()
-    OUT.mkdir(parents=True, exist_ok=True)
-    if not args.render_only:
-        old = json.loads(RESULTS.read_text()) if args.resume and RESULTS.exists() else {}
-        RESULTS.write_text(json.dumps(measure(args.workers, old), indent=1))
-    data = json.loads(RESULTS.read_text())
-    figures(data)
-    # the sections other scripts write (doc_blocks.ORDER) stay
-    DOC.write_text(doc_blocks.keep(render(data), DOC.read_text() if DOC.exists() else ""))
-    print(f"wrote {DOC.relative_to(REPO)} and {OUT.relative_to(REPO)}/")
-
-
-if __name__ == "__main__":
-    main()
+def run(workers: int, resume: bool) -> None:
+    """Every step into results.json; with `resume`, the steps already there are kept."""
+    old = json.loads(RESULTS.read_text()) if resume and RESULTS.exists() else {}
+    RESULTS.write_text(json.dumps(measure(workers, old), indent=1))
