@@ -1,63 +1,39 @@
-"""Regenerates docs/periodic.md and its figures: the scans of docs/reproduction.md made
-again with the periodic regime (Newton shooting), and their agreement with runs
-simulated to 10 s.
-
-    nice .venv/bin/python scripts/make_periodic_docs.py [--workers 2] [--render-only]
-
-Writes docs/figures/scan-periodic/, scan-sine-periodic/, scan-sine-fig6-periodic/,
-map-periodic/ (each by `pam scan` / `pam map --regime periodic`, CSVs with the
-residuals and multipliers), and docs/figures/periodic/ (agreement.csv, results.json).
-A few minutes on two cores.
+"""The periodic page's measurements: the scans of docs/reproduction.md made again with
+the periodic regime (Newton shooting), by `pam scan` / `pam map --regime periodic` into
+docs/figures/scan-periodic/, scan-sine-periodic/, scan-sine-fig6-periodic/ and
+map-periodic/ (CSVs with the residuals and multipliers), and their agreement with runs
+simulated to 10 s, into docs/figures/periodic/ (agreement.csv, results.json). A few
+minutes on two cores.
 """
 
 from __future__ import annotations
 
-import argparse
 import contextlib
 import datetime
 import io
 import json
 import os
 import platform
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "python"))
-sys.path.insert(0, str(REPO / "scripts"))
-
-from periodic_report import render  # noqa: E402
-
-from pam.cli import main as pam  # noqa: E402
-from pam.criteria import Comparison  # noqa: E402
-from pam.engine import Executor  # noqa: E402
-from pam.model import PAPER_CASES  # noqa: E402
-from pam.regime import LONG, Settings, long_comparisons  # noqa: E402
-from pam.studies import compare_many, model_pair, scan_pairs, write_columns  # noqa: E402
-
-FIGURES = REPO / "docs" / "figures"
-OUT = FIGURES / "periodic"
-RESULTS = OUT / "results.json"
-N_VALUES = [float(v) for v in np.linspace(5, 200, 200)]
-FIG6 = {k: v for k, v in PAPER_CASES["fig6a"].items() if k != "n"}
-# the sine scans at rtol 1e-8, as docs/reproduction.md makes them: at 1e-6 the core's
-# noise on p2 (1-2 Pa) is as large as Model 1's amplitude above 90 Hz
-SCANS = {
-    "scan-periodic": (["--target", "40"], {}, 1e-6),
-    "scan-sine-periodic": (["--set", "waveform=2", "--rtol", "1e-8", "--target", "40"],
-                           {"waveform": 2}, 1e-8),
-    "scan-sine-fig6-periodic": ([x for k, v in FIG6.items() for x in ("--set", f"{k}={v:g}")]
-                                + ["--rtol", "1e-8", "--target", "40"], FIG6, 1e-8),
-}
-# where the simulated rule stops too early: the slowly drifting mean of
-# tests/test_periodic.py (a narrow supply orifice near Model 1's resonance, both models),
-# and the converged lines at high frequency, whose acoustic modes decay slowly
-EARLY = {"d=0.004, n=45, Model 1": {"d": 0.004, "n": 45.0, "model": 1.0},
-         "d=0.004, n=45, Model 2": {"d": 0.004, "n": 45.0, "model": 2.0},
-         "N_L=N_0=32, n=189.2, Model 1": {"N_L": 32.0, "N_0": 32.0, "n": N_VALUES[188]}}
+from pam.cli import main as pam
+from pam.criteria import Comparison
+from pam.engine import Executor
+from pam.model import PAPER_CASES
+from pam.regime import LONG, Settings, long_comparisons
+from pam.studies import compare_many, model_pair, scan_pairs, write_columns
+from tools import REPO
+from tools.docs.periodic.settings import (
+    EARLY,
+    FIGURES,
+    N_VALUES,
+    OUT,
+    PAIRED,
+    RESULTS,
+    SCANS,
+)
 
 
 def cli(args: list[str]) -> tuple[str, float]:
@@ -150,10 +126,6 @@ def agreement(where: Executor) -> tuple[dict[str, list], dict[str, object]]:
     return table, summary
 
 
-PAIRED = {"scan-periodic": "scan", "scan-sine-periodic": "scan-sine",
-          "scan-sine-fig6-periodic": "scan-sine-fig6", "map-periodic": "map"}
-
-
 def against_simulated() -> dict[str, dict[str, object]]:
     """Each periodic scan against the simulated one of docs/reproduction.md beside it
     (the same parameters and tolerances): amplitudes, verdicts, flags; and where they
@@ -206,41 +178,32 @@ def early_stops() -> dict[str, dict[str, float]]:
     return out
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--render-only", action="store_true")
-    parser.add_argument("--paired-only", action="store_true",
-                        help="only compare the scans already written with the simulated ones")
-    args = parser.parse_args()
-    if args.paired_only:  # the last step again, on the scans already written
-        results = json.loads(RESULTS.read_text())
-        results["against_simulated"] = against_simulated()
-        RESULTS.write_text(json.dumps(results, indent=1))
-    elif not args.render_only:
-        OUT.mkdir(parents=True, exist_ok=True)
-        where = Executor(args.workers, progress=False)
-        printed = {}
-        for folder, (extra, _, _) in SCANS.items():
-            printed[folder] = cli(["scan", "--regime", "periodic", "--workers",
-                                   str(args.workers), "--no-progress", *extra,
-                                   "--out", str(FIGURES / folder)])
-        printed["map-periodic"] = cli(["map", "--regime", "periodic", "--x", "n:5:200:40",
-                                       "--y", "L0:0.5:3:11", "--workers", str(args.workers),
-                                       "--no-progress", "--out", str(FIGURES / "map-periodic")])
-        table, summary = agreement(where)
-        write_columns(OUT / "agreement.csv", table, fmt="%.10g")
-        RESULTS.write_text(json.dumps({
-            "made": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
-            "machine": f"{platform.machine()}, {os.cpu_count()} cores, load "
-                       f"{os.getloadavg()[0]:.1f}", "workers": args.workers, "long_s": LONG,
-            "printed": {k: v[0] for k, v in printed.items()},
-            "wall_s": {k: v[1] for k, v in printed.items()},
-            "agreement": summary, "early_stops": early_stops(),
-            "against_simulated": against_simulated()}, indent=1))
-    (REPO / "docs" / "periodic.md").write_text(render(json.loads(RESULTS.read_text())))
-    print("wrote docs/periodic.md")
+def run(workers: int) -> None:
+    """The scans by `pam`, the agreement, the early stops and the pairs, into the
+    folders of docs/figures/ and results.json."""
+    OUT.mkdir(parents=True, exist_ok=True)
+    where = Executor(workers, progress=False)
+    printed = {}
+    for folder, (extra, _, _) in SCANS.items():
+        printed[folder] = cli(["scan", "--regime", "periodic", "--workers", str(workers),
+                               "--no-progress", *extra, "--out", str(FIGURES / folder)])
+    printed["map-periodic"] = cli(["map", "--regime", "periodic", "--x", "n:5:200:40",
+                                   "--y", "L0:0.5:3:11", "--workers", str(workers),
+                                   "--no-progress", "--out", str(FIGURES / "map-periodic")])
+    table, summary = agreement(where)
+    write_columns(OUT / "agreement.csv", table, fmt="%.10g")
+    RESULTS.write_text(json.dumps({
+        "made": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, load "
+                   f"{os.getloadavg()[0]:.1f}", "workers": workers, "long_s": LONG,
+        "printed": {k: v[0] for k, v in printed.items()},
+        "wall_s": {k: v[1] for k, v in printed.items()},
+        "agreement": summary, "early_stops": early_stops(),
+        "against_simulated": against_simulated()}, indent=1))
 
 
-if __name__ == "__main__":
-    main()
+def paired_only() -> None:
+    """The last step again, on the scans already written."""
+    results = json.loads(RESULTS.read_text())
+    results["against_simulated"] = against_simulated()
+    RESULTS.write_text(json.dumps(results, indent=1))
