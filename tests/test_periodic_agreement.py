@@ -1,6 +1,6 @@
 """The full 200-point scans at the Fig. 4b geometry, both models, square and sine: the
 shooting amplitudes agree with runs simulated to 10 s within 0.5 % and give the same
-verdicts. A few minutes on two cores (scripts/make_periodic_docs.py makes the same
+verdicts. A few minutes on two cores (python -m tools.docs.periodic makes the same
 comparison for docs/periodic.md); the paper's cases and single points run fast in
 tests/test_periodic.py."""
 

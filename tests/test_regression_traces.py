@@ -1,5 +1,5 @@
 """CI regression: the FMU against the reference traces of tests/data/ (made by
-scripts/make_traces.py from the scipy reference, pam.model.reference), to within
+tools/traces.py from the scipy reference, pam.model.reference), to within
 1e-4 * p_supply, for every paper case, both models, the case's sine and the square
 valve; and the traces against the reference as it is now."""
 

@@ -4,7 +4,7 @@ from N = 32 to N = 64. The periodic regime is pam.regime's with the default rule
 every subcommand uses (a whole PWM period repeats the one before to 0.5 % of its peak to
 peak, 3 periods in a row). The
 observed orders and the heavier study are in docs/validation.md
-(scripts/make_validation_docs.py). fig5b has fig4b's parameters; it is run once.
+(python -m tools.docs.validation). fig5b has fig4b's parameters; it is run once.
 """
 
 import math

@@ -2,7 +2,7 @@
  * the history of the flow's acceleration (unsteady friction), and the heat exchanged
  * with the wall that follows the history of the pressure (frequency-dependent
  * polytropic behaviour). Each term is one extra ODE state. The coefficients are fitted
- * to the exact laminar results for a circular tube by scripts/fit_kernels.py, which
+ * to the exact laminar results for a circular tube by tools/kernels.py, which
  * writes pam_kernels.c and states the accuracy reached. */
 #ifndef PAM_KERNELS_H
 #define PAM_KERNELS_H

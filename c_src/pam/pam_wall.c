@@ -24,7 +24,7 @@ static double vardy_brown_rate(double Re, double *d_Re)
 
 void pam_shear_memory_at(double Re, pam_shear_memory *m)
 {
-    /* both kernels share their rates (scripts/fit_kernels.py fits them so), so that the
+    /* both kernels share their rates (tools/kernels.py fits them so), so that the
      * states keep their meaning when the flow turns turbulent */
     const pam_kernel *lam = &PAM_KERNEL_ZIELKE, *turb = &PAM_KERNEL_STOKES;
     m->terms = lam->terms;

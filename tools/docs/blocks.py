@@ -1,6 +1,6 @@
 """The marked blocks of a page: the sections of docs/validation.md (and of
 docs/closed-loop.md) that a family other than the page's own writes. Each sits between
-markers naming it and its writer; a family replaces its own block, and the validation
+markers naming it and the family that writes it; a family replaces its own block, and the validation
 family keeps every block when it renders the page again, so that no family's section is
 lost to another's run. Blocks follow the page's own sections, in ORDER."""
 

@@ -13,7 +13,7 @@ from tools import REPO
 
 OUT = REPO / "docs" / "figures" / "ablation"
 DOC = REPO / "docs" / "validation.md"
-WRITER = "scripts/make_ablation.py"  # the blocks' markers name it
+WRITER = "tools/docs/ablation"  # the blocks' markers name it
 WAVEFORMS = {"sine": 2, "square": 1}
 SEGMENTS = 32
 # ISO 6358's reference state, as the core converts with it (fmu/pam/pam_variables.c)

@@ -9,7 +9,7 @@ from tools import REPO
 OUT = REPO / "docs" / "figures" / "bergh_tijdeman"
 RESULTS = OUT / "results.json"
 DOC = REPO / "docs" / "validation.md"
-WRITER = "scripts/make_bergh_tijdeman.py"  # the block's markers name it
+WRITER = "tools/docs/bergh_tijdeman"  # the block's markers name it
 # name: (L m, D mm, Vv/Vt, p_m Pa); the narrow ones are overdamped (no resonance peak)
 GEOMETRIES: dict[str, tuple[float, float, float, float]] = {
     "G1": (1.0, 0.3, 0.15, 1e5),

@@ -14,7 +14,7 @@ from tools import REPO
 OUT = REPO / "docs" / "figures" / "closed_loop_periodic"
 SIMULATED = REPO / "docs" / "figures" / "closed_loop" / "loop_scan.csv"
 DOC = REPO / "docs" / "closed-loop.md"
-WRITER = "scripts/make_loop_orbit_docs.py"  # the block's markers name it
+WRITER = "tools/docs/loop_orbits"  # the block's markers name it
 LONG = 10.0  # s
 TAGS = {(line, model): f"{line.replace('-', '_')}_m{model[-1]}" for line in LINES
         for model in MODELS}
