@@ -34,6 +34,17 @@ def _title(name: str, g: dict) -> str:
             f"{g['p_mean'] / 1e5:g} bar")
 
 
+def _finish(fig: Figure, axes: np.ndarray, xlabel: str, ylabel: str, path: Path) -> None:
+    """The grid's legend (in its first panel), its outer panels' labels, and the file."""
+    axes[0].legend(fontsize=7)
+    for ax in axes[8:]:
+        ax.set_xlabel(xlabel, fontsize=8)
+    for ax in axes[::4]:
+        ax.set_ylabel(ylabel, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+
+
 def _responses(data: dict, into: Path) -> None:
     n_used = data["n_used"]
     fig, axes = _grid(15, 9.5)
@@ -49,13 +60,7 @@ def _responses(data: dict, into: Path) -> None:
         ax.set_title(_title(name, g), fontsize=8)
         ax.grid(alpha=0.3, which="both")
         ax.tick_params(labelsize=7)
-    axes[0].legend(fontsize=7)
-    for ax in axes[8:]:
-        ax.set_xlabel("frequency, Hz", fontsize=8)
-    for ax in axes[::4]:
-        ax.set_ylabel("|p2/p12|", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(into / "responses.png", dpi=110, format="png")
+    _finish(fig, axes, "frequency, Hz", "|p2/p12|", into / "responses.png")
 
 
 def _errors(data: dict, into: Path) -> None:
@@ -76,13 +81,8 @@ def _errors(data: dict, into: Path) -> None:
         ax.set_title(_title(name, g), fontsize=8)
         ax.grid(alpha=0.3)
         ax.tick_params(labelsize=7)
-    axes[0].legend(fontsize=7)
-    for ax in axes[8:]:
-        ax.set_xlabel("frequency / third inviscid resonance", fontsize=8)
-    for ax in axes[::4]:
-        ax.set_ylabel("|H|/|H_exact| - 1, %", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(into / "errors.png", dpi=110, format="png")
+    _finish(fig, axes, "frequency / third inviscid resonance", "|H|/|H_exact| - 1, %",
+            into / "errors.png")
 
 
 def load() -> dict:
