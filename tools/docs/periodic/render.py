@@ -14,10 +14,7 @@ from tools.docs.periodic.settings import DOC, RESULTS
 from tools.docs.templating import environment
 
 TEMPLATES = environment(__file__)
-# the scans of the page, with their titles
-SCANNED = {"scan-periodic": "default parameters (square valve)",
-           "scan-sine-periodic": "sine valve pressure, rtol 1e-8",
-           "scan-sine-fig6-periodic": "the geometry of figure 6, sine, rtol 1e-8"}
+SCANNED = ("scan-periodic", "scan-sine-periodic", "scan-sine-fig6-periodic")  # in page order
 
 
 def line(printed: str, start: str) -> str:
@@ -34,12 +31,10 @@ def disputed(data: Mapping[str, Mapping]) -> list[dict]:
 
 def page(results: Mapping) -> str:
     printed = results["printed"]
-    scans = [{"folder": folder, "title": title, "bands": line(printed[folder],
-                                                              "undesirable bands"),
+    scans = [{"folder": folder, "bands": line(printed[folder], "undesirable bands"),
               "acceptable": line(printed[folder], "nearest acceptable"),
               "flagged": line(printed[folder], "flagged"),
-              "regime": line(printed[folder], "regime periodic")}
-             for folder, title in SCANNED.items()]
+              "regime": line(printed[folder], "regime periodic")} for folder in SCANNED]
     return TEMPLATES.get_template("page.md.j2").render(
         results=results, scans=scans, disputed=disputed(results["against_simulated"]),
         map_line=line(printed["map-periodic"], "divergence over"))
