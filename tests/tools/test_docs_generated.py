@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 FAMILIES = ("validation", "bergh_tijdeman", "ablation", "periodic", "loop_orbits")
 DRAWING = ("validation", "bergh_tijdeman", "ablation")  # the others' figures are pam's
 
