@@ -14,7 +14,7 @@ ROOT = Path(pam.__file__).parent
 REPO = ROOT.parents[1]
 # lowest first, as pam/__init__.py lists them
 PACKAGES = ["criteria", "orbits", "model", "engine", "regime", "acoustics", "studies", "loop",
-            "cli"]
+            "calibration", "cli"]
 CONSUMERS = ("scripts", "bench")  # above cli: every interface is theirs to use
 
 

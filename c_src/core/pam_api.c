@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "pam_config.h"
+#include "pam_vr.h"
 
 int pam_var_count(void) { return PAM_NVARIABLES; }
 
@@ -149,6 +150,27 @@ int pam_run_advance(pam_run *run, const double *t_out, int n_out, double *out, i
 }
 
 double pam_run_time(const pam_run *run) { return run ? cvode_solver_time(run->solver) : NAN; }
+
+int pam_run_set_input(pam_run *run, int index, double value, char *msg, size_t msg_len)
+{
+    clear(msg, msg_len);
+    if (!run) {
+        snprintf(msg, msg_len, "pam_run_set_input needs a run");
+        return -1;
+    }
+    if (index < 0 || index >= PAM_NVARIABLES || PAM_VARIABLES[index].causality != FMU_INPUT) {
+        snprintf(msg, msg_len, "variable %d is not an input of the table", index);
+        return -1;
+    }
+    const double before = fmu_table_get(&PAM_UNIT, &run->config, index);
+    if (fmu_table_set(&PAM_UNIT, &run->config, index, value, msg, msg_len)) return -1;
+    /* as the FMU's unit: the model reads the value in place, and CVODE restarts only if
+     * the law of the interval in progress changed with it */
+    if (before != value &&
+        pam_model_input_acts_now(&run->model, PAM_VARIABLES[index].vr == VR_DUTY))
+        cvode_solver_request_restart(run->solver);
+    return 0;
+}
 
 int pam_run_state(const pam_run *run, double *y, double *area)
 {

@@ -65,6 +65,10 @@ pam_run *pam_run_create(const struct pam_config *config, double rtol, double t0,
 int pam_run_advance(pam_run *run, const double *t_out, int n_out, double *out, int *n_done,
                     char *msg, size_t msg_len);
 double pam_run_time(const pam_run *run);
+/* Sets input `index` (a row of the table whose causality is input) at the run's time, as
+ * fmi2SetReal sets it between two communication points: checked against the table, read
+ * by the model in place, and a changed value restarts the solver where it acts at once. */
+int pam_run_set_input(pam_run *run, int index, double value, char *msg, size_t msg_len);
 /* The run's state vector at its time (pam_state_count values), and the valve's opening
  * then (0..1) in *area if not NULL. */
 int pam_run_state(const pam_run *run, double *y, double *area);
@@ -97,6 +101,8 @@ enum { PAM_LOOP_TRACE = 7 };
 typedef struct pam_loop pam_loop;
 /* the row of a unit's variable, or -1 */
 int pam_loop_var_find(int unit, const char *name);
+/* 0, or -1 if row is not a variable of the unit */
+int pam_loop_var_get(int unit, int row, pam_var_info *info);
 /* Sets values[i] on row rows[i] of unit units[i] over the defaults, checks every unit's
  * values, creates the units at t = 0 and passes the start values once. NULL with a
  * message naming the unit and the value on failure. */
@@ -111,6 +117,11 @@ int pam_loop_advance(pam_loop *loop, long steps, double *rows, long *n_done, cha
  * follow an input at once (muscle.F, a due controller.duty) are those of the inputs the
  * units hold, not of the saved point (the next step sets them from the passed values) */
 void pam_loop_read(const pam_loop *loop, double *row);
+/* Sets a unit's input that no other unit feeds (pam's p_supply) before the next step, as
+ * a master sets an unconnected input: checked, and a changed value restarts the unit.
+ * 0, or -1 with a message naming the unit and the value. */
+int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg,
+                       size_t msg_len);
 /* The loop's state at its current point: [k, the three values passed (into pam.duty,
  * muscle.p, controller.x), then each unit's FMU-state primary data from offsets[unit]]
  * (pam: t, PWM period, latched duty, valve opening, state vector; muscle: t, x, v;

@@ -86,6 +86,18 @@ int pam_loop_var_find(int unit, const char *name)
     return -1;
 }
 
+int pam_loop_var_get(int unit, int row, pam_var_info *info)
+{
+    if (unit < 0 || unit >= PAM_LOOP_UNITS || !info) return -1;
+    const fmu_unit_class *cls = CLASSES[unit];
+    if (row < 0 || row >= cls->nvars) return -1;
+    const fmu_var *v = &cls->vars[row];
+    const pam_var_info copy = {v->name, (int)v->vr, v->kind,     v->causality, v->start,
+                               v->min,  v->max,     v->min_open, v->unit,      v->description};
+    *info = copy;
+    return 0;
+}
+
 static void read_all(pam_loop *loop)
 {
     for (int u = 0; u < PAM_LOOP_UNITS; ++u) CLASSES[u]->read_outputs(loop->unit[u], loop->out[u]);
@@ -212,6 +224,27 @@ static int set_inputs(pam_loop *loop, char *msg, size_t msg_len)
                         (double)loop->k * loop->step, u, why);
         if (before != loop->passed[i]) CLASSES[u]->input_changed(loop->unit[u], row);
     }
+    return 0;
+}
+
+int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg,
+                       size_t msg_len)
+{
+    if (!loop) return fail(msg, msg_len, "pam_loop_set_input needs a loop");
+    if (unit < 0 || unit >= PAM_LOOP_UNITS)
+        return fail(msg, msg_len, "unit %d is not 0 (pam), 1 (muscle) or 2 (controller)", unit);
+    const fmu_unit_class *cls = CLASSES[unit];
+    if (row < 0 || row >= cls->nvars || cls->vars[row].causality != FMU_INPUT)
+        return fail(msg, msg_len, "row %d is not an input of unit %d", row, unit);
+    for (int i = 0; i < NPASS; ++i)
+        if (LINKS[i].into == unit && loop->input_row[i] == row)
+            return fail(msg, msg_len, "unit %d's %s is fed by the loop: it cannot be set", unit,
+                        cls->vars[row].name);
+    char why[200];
+    const double before = fmu_table_get(cls, loop->config[unit], row);
+    if (fmu_table_set(cls, loop->config[unit], row, value, why, sizeof why))
+        return fail(msg, msg_len, "unit %d refuses the value: %s", unit, why);
+    if (before != value) cls->input_changed(loop->unit[unit], row);
     return 0;
 }
 

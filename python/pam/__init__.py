@@ -22,7 +22,10 @@ what it holds):
    segmented lines, the waves along them, figures and tables
 8. loop: the closed loop of valve, muscle, load and controller: its description, its
    co-simulation and in-process runs, its reference, its periodic orbit, its scan
-9. cli: the `pam` command, a module per subcommand, each imported only when it runs
+9. calibration: the parameters of a rig estimated from its measured traces (bounded
+   least squares through the core), their uncertainty, and that uncertainty carried
+   through the scans
+10. cli: the `pam` command, a module per subcommand, each imported only when it runs
 
 The native files (the FMUs, the core library and its header) are in _native/, or where
 $PAM_FMU, $PAM_FMU3, $PAM_MUSCLE_FMU, $PAM_CONTROLLER_FMU and $PAM_CORE_LIB say.

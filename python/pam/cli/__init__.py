@@ -2,7 +2,8 @@
 frequencies, map the divergence over two parameters, reproduce the paper's figures,
 look at the segmented lines (profile, convergence), check their small-signal
 response against Bergh and Tijdeman's (bergh-tijdeman), and run the closed loop of
-valve, muscle, load and controller (loop, loop-scan).
+valve, muscle, load and controller (loop, loop-scan); and estimate parameters with
+their uncertainty from a rig's measured trace (fit).
 
 Exit status: 0 done, 2 bad input (one line on stderr, nothing written), 1 a failure
 while running (one line on stderr, nothing written). All input is checked before any
@@ -68,6 +69,8 @@ COMMANDS = (
             "the closed loop (valve, muscle, load, controller) to a target position"),
     Command("loop_scan", "loop-scan",
             "the load's vibration against the PWM frequency, beside the paper's algorithm"),
+    Command("rig", "rig", "a synthetic rig's measured trace, made by the FMUs"),
+    Command("fit", "fit", "estimate parameters from a measured trace, with their uncertainty"),
 )
 
 

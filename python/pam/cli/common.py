@@ -128,6 +128,20 @@ def add_sides(p: argparse.ArgumentParser) -> None:
                        f"values (default {default}), e.g. --b model=1,N_L=32,N_0=32")
 
 
+def add_uncertainty(p: argparse.ArgumentParser, samples: int) -> None:
+    """--uncertainty FIT.json: the scan of parameter sets drawn from a `pam fit`."""
+    p.add_argument("--uncertainty", type=Path, metavar="FIT.json",
+                   help="also scan --samples parameter sets drawn from this fit (pam fit's "
+                   "fit.json): the estimated parameters from the multivariate normal of its "
+                   "estimates and covariance, truncated to its bounds (any it could not "
+                   "identify uniform over its bounds); every value gets the probability of "
+                   "being undesirable and the 5-95 %% range of each amplitude")
+    p.add_argument("--samples", type=count, default=samples,
+                   help=f"parameter sets drawn with --uncertainty (default {samples})")
+    p.add_argument("--seed", type=count, default=0,
+                   help="seed of the draws (default 0: the same sets every run)")
+
+
 def add_loop_io(p: argparse.ArgumentParser) -> None:
     """The closed loop's --set (loop parameters and UNIT.NAME), --out, --step and
     --stop-time (pam loop, pam loop-scan)."""

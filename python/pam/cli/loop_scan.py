@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 
+from pam import calibration as cal
 from pam import regime
 from pam.cli import common
 from pam.loop import (
@@ -50,7 +51,10 @@ DESCRIPTION = (
     "(NaN), and the paper's algorithm runs by shooting too: "
     f"{regime.describe(Settings(regime='periodic'))}. The CSV records the regime, the "
     "residual of the period map and the largest Floquet multiplier of every run. Writes "
-    "loop_scan.csv and loop_scan.png.")
+    "loop_scan.csv and loop_scan.png. With --uncertainty FIT.json (from `pam fit`), also "
+    "over --samples parameter sets drawn from the fit: per line model, P(undesirable) and "
+    "the 5-95 % points of the vibrations and amplitudes, as columns of loop_scan.csv; "
+    "loop_scan.png then shades each frequency by its probability.")
 
 
 def configure(p: argparse.ArgumentParser) -> None:
@@ -70,6 +74,7 @@ def configure(p: argparse.ArgumentParser) -> None:
                    "container's clock); --regime periodic always steps them in process")
     common.add_max_divergence(p)
     common.add_executor(p)
+    common.add_uncertainty(p, samples=16)
 
 
 def run(args: argparse.Namespace) -> None:
@@ -84,17 +89,30 @@ def run(args: argparse.Namespace) -> None:
         for _, _, config in scan_configs():
             check(Task({**overrides, **config, "n": values[0]}, args.stop_time, args.step,
                        args.runner))
+        record, draws = _draws(args, overrides)
+        if record is not None:
+            overrides = {**cal.loop_fixed(record), **overrides, **draws[0]}
     except LoopError as error:
         raise common.UsageError(str(error)) from None
     out = common.out_dir(args.out)
     began = time.perf_counter()
+
+    def scan_one(values_of: dict[str, float]) -> object:
+        return loop_scan(values_of, values, args.stop_time, args.step, where,
+                         max_divergence=args.max_divergence, regime=args.regime,
+                         runner=args.runner)
+
     with common.staged(out) as tmp:
-        result = loop_scan(overrides, values, args.stop_time, args.step, where,
-                           max_divergence=args.max_divergence, regime=args.regime,
-                           runner=args.runner)
-        write_columns(tmp / "loop_scan.csv", result.columns(), fmt="%.17g")
-        loop_plots.scan(result, tmp / "loop_scan.png",
-                        f"closed loop, {len(values)} frequencies, step {args.step:g} s")
+        result = scan_one(overrides)
+        columns = result.columns()
+        title = f"closed loop, {len(values)} frequencies, step {args.step:g} s"
+        if record is not None:
+            spread = cal.loop_spread(overrides, draws[1:], scan_one)
+            columns |= spread
+            cal.loop_scan_figure(result, spread, tmp / "loop_scan.png", title, args.samples)
+        else:
+            loop_plots.scan(result, tmp / "loop_scan.png", title)
+        write_columns(tmp / "loop_scan.csv", columns, fmt="%.17g")
     print(f"loop scan of n from {values[0]:.4g} to {values[-1]:.4g} Hz, {len(values)} "
           f"frequencies x {len(LINES) * len(MODELS)} configurations, regime "
           f"{args.regime}: "
@@ -128,3 +146,23 @@ def run(args: argparse.Namespace) -> None:
                                                       strict=True)]))
     common.done(out, ["loop_scan.csv", "loop_scan.png"])
 
+
+
+def _draws(args: argparse.Namespace, overrides: dict[str, float]
+           ) -> tuple[cal.FitRecord | None, list[dict[str, float]]]:
+    """The fit of --uncertainty: its estimates, then --samples sets drawn from it, by
+    the loop's names; LoopError naming what cannot be used."""
+    if args.uncertainty is None:
+        return None, []
+    if args.samples < 2:
+        raise LoopError(f"--samples {args.samples}: must be at least 2")
+    try:
+        record = cal.load(args.uncertainty)
+        names = cal.loop_names(record)
+    except cal.RecordError as error:
+        raise LoopError(str(error)) from None
+    for name in names.values():
+        if name in overrides:
+            raise LoopError(f"--set {name}: {args.uncertainty} estimated it")
+    sets = [dict(record.estimates)] + cal.draw(record, args.samples, args.seed)
+    return record, [{names[k]: v for k, v in s.items()} for s in sets]

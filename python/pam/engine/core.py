@@ -196,6 +196,18 @@ class Run:
         lib.pam_run_state(self._handle, ffi.from_buffer("double[]", y), area)
         return y, float(area[0])
 
+    def set_input(self, name: str, value: float) -> None:
+        """Sets input `name` (p_supply, duty) at the run's time, as a master sets it
+        between two communication points; a changed value restarts the solver where
+        it acts at once (duty is latched at the next period start)."""
+        ffi, lib = _library()
+        index = lib.pam_var_find(name.encode())
+        msg = ffi.new("char[]", 256)
+        if index < 0:
+            raise CoreError(f"unknown input {name!r}")
+        if lib.pam_run_set_input(self._handle, index, float(value), msg, 256):
+            raise CoreError(ffi.string(msg).decode())
+
     def set_state(self, t: float, y: np.ndarray, area: float = 0.0) -> None:
         """Puts the run at (t, y) with the valve's supply opening `area` (it counts only
         with a switching time) and restarts the solver there, as an FMU state restore

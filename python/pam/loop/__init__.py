@@ -22,15 +22,26 @@ rest through the names below.
 """
 
 from pam.loop import muscle, periodic, plots
-from pam.loop.cosimulation import RUNNERS, build_container
+from pam.loop.cosimulation import RUNNERS, build_container, run_container
+from pam.loop.in_process import LoopCore, unit_variable
 from pam.loop.metrics import FLOOR, SETTLE_FRACTION, WINDOW, positioning
 from pam.loop.periodic import RTOL, TRANSIENT, long_job
-from pam.loop.scan import LINES, MODELS, REGIMES, frequencies, loop_scan, scan_configs, scan_tasks
+from pam.loop.scan import (
+    LINES,
+    MODELS,
+    REGIMES,
+    LoopScan,
+    frequencies,
+    loop_scan,
+    scan_configs,
+    scan_tasks,
+)
 from pam.loop.simulate import Task, check, columns_of, run_point, run_trace
-from pam.loop.system import BINDINGS, STEP, STOP_TIME, LoopError, pack, parse_sets, ssd_xml
+from pam.loop.system import BINDINGS, STEP, STOP_TIME, Loop, LoopError, pack, parse_sets, ssd_xml
 
-__all__ = ["BINDINGS", "FLOOR", "LINES", "MODELS", "REGIMES", "RTOL", "RUNNERS",
-           "SETTLE_FRACTION", "STEP", "STOP_TIME", "TRANSIENT", "WINDOW", "LoopError", "Task",
-           "build_container", "check", "columns_of", "frequencies", "long_job", "loop_scan",
-           "muscle", "pack", "parse_sets", "periodic", "plots", "positioning", "run_point",
-           "run_trace", "scan_configs", "scan_tasks", "ssd_xml"]
+__all__ = ["BINDINGS", "FLOOR", "LINES", "MODELS", "REGIMES", "RTOL", "RUNNERS", "SETTLE_FRACTION",
+           "STEP", "STOP_TIME", "TRANSIENT", "WINDOW", "Loop", "LoopCore", "LoopError",
+           "LoopScan", "Task", "build_container", "check", "columns_of", "frequencies",
+           "long_job", "loop_scan", "muscle", "pack", "parse_sets", "periodic", "plots",
+           "positioning", "run_container", "run_point", "run_trace", "scan_configs",
+           "scan_tasks", "ssd_xml", "unit_variable"]

@@ -31,11 +31,8 @@ class LoopCore:
             if unit not in UNITS:
                 raise core.CoreError(f"unit {unit!r} is not one of {', '.join(UNITS)}")
             for name, value in settings.items():
-                row = lib.pam_loop_var_find(UNITS.index(unit), name.encode())
-                if row < 0:
-                    raise core.CoreError(f"{unit} has no variable {name!r}")
                 units.append(UNITS.index(unit))
-                rows.append(row)
+                rows.append(_row(unit, name))
                 values.append(float(value))
         msg = ffi.new("char[]", _MSG)
         handle = lib.pam_loop_create(len(values), ffi.new("int[]", units),
@@ -79,6 +76,15 @@ class LoopCore:
         """The trace of the current point, then of `steps` steps from it."""
         return np.concatenate([self.read(), self.advance(steps)])
 
+    def set_input(self, unit: str, name: str, value: float) -> None:
+        """Sets a unit's input that no other unit feeds (pam's p_supply) before the
+        next step, as a master sets an unconnected input."""
+        ffi, lib = core.library()
+        row = _row(unit, name)
+        msg = ffi.new("char[]", _MSG)
+        if lib.pam_loop_set_input(self._handle, UNITS.index(unit), row, float(value), msg, _MSG):
+            raise core.CoreError(f"{unit}.{name} = {value:g}: " + ffi.string(msg).decode())
+
     def read(self) -> np.ndarray:
         """The trace row of the current point."""
         ffi, lib = core.library()
@@ -102,3 +108,24 @@ class LoopCore:
         msg = ffi.new("char[]", _MSG)
         if lib.pam_loop_restore(self._handle, ffi.from_buffer("double[]", values), msg, _MSG):
             raise core.CoreError("the loop's state is refused: " + ffi.string(msg).decode())
+
+
+def _row(unit: str, name: str) -> int:
+    """The row of a unit's variable in its table; CoreError naming what is unknown."""
+    if unit not in UNITS:
+        raise core.CoreError(f"unit {unit!r} is not one of {', '.join(UNITS)}")
+    row = core.library()[1].pam_loop_var_find(UNITS.index(unit), name.encode())
+    if row < 0:
+        raise core.CoreError(f"{unit} has no variable {name!r}")
+    return int(row)
+
+
+def unit_variable(unit: str, name: str) -> dict[str, object]:
+    """A loop unit's settable variable as its table has it: start, bounds, causality."""
+    ffi, lib = core.library()
+    info = ffi.new("pam_var_info *")
+    lib.pam_loop_var_get(UNITS.index(unit), _row(unit, name), info)
+    return {"name": name, "start": info.start, "min": info.min, "max": info.max,
+            "min_open": bool(info.min_open),
+            "causality": ("input", "parameter")[info.causality],
+            "kind": ("Real", "Integer", "Boolean")[info.kind]}
