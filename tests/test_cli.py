@@ -64,7 +64,7 @@ def test_help_and_version_load_none_of_the_library(argv):
 
 def test_every_command_is_there():
     assert NAMES == ["simulate", "compare", "scan", "map", "reproduce", "profile",
-                     "convergence", "bergh-tijdeman", "loop", "loop-scan"]
+                     "convergence", "bergh-tijdeman", "loop", "loop-scan", "rig", "fit"]
 
 
 @pytest.mark.parametrize("command", NAMES)
