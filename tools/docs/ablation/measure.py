@@ -20,18 +20,15 @@ from __future__ import annotations
 import datetime
 import json
 import math
-import pickle
 import time
 from collections.abc import Mapping
 from pathlib import Path
 
 import numpy as np
 
-from pam.criteria import Comparison, Periodic, RepeatRule
-from pam.engine import Executor, core, map_ordered, params
+from pam.engine import Executor, core, params
 from pam.model import PAPER_CASES
-from pam.orbits import Options
-from pam.regime import LongJob, Settings, run_long
+from pam.regime import Settings
 from pam.studies import (
     ScanResult,
     Sides,
@@ -43,16 +40,14 @@ from pam.studies import (
 from tools.docs.ablation.settings import (
     B_VALVE,
     CASES,
-    COLD_START,
     LEVELS,
-    RESIDUAL_GATE,
     SEGMENTS,
     SWITCHING,
     WAVEFORMS,
-    fallback_seconds,
     iso_conductance,
     levels_for,
 )
+from tools.docs.regime_runs import compare_resumable, long_where_no_orbit, settings_for
 
 
 def level(name: str, base: Mapping[str, float]) -> tuple[dict[str, float], Sides]:
@@ -87,27 +82,6 @@ def _cost(columns: Mapping[str, np.ndarray], wall: float, workers: int) -> dict:
             "cpu_s_per_simulated_s": wall * workers / simulated if simulated else math.nan}
 
 
-def _measured(partial: Path, pairs: list, settings: Settings, where: Executor,
-              resume: bool, chunk: int, desc: str, along: str | None = None
-              ) -> tuple[list[Comparison], float]:
-    """Every pair compared, `chunk` pairs at a time; the chunks done are kept in the
-    pickle `partial` until all are, so that with `resume` an interrupted run of the same
-    pairs and settings goes on from its last whole chunk (the full-option runs take
-    hours). The comparisons and the wall time they took."""
-    done: dict = pickle.loads(partial.read_bytes()) if resume and partial.exists() else {}
-    if done.get("pairs") != pairs or done.get("settings") != settings:
-        done = {"pairs": pairs, "settings": settings, "points": [], "wall_s": 0.0}
-    while len(done["points"]) < len(pairs):
-        began = time.perf_counter()
-        part = pairs[len(done["points"]):len(done["points"]) + chunk]
-        found = compare_many(part, settings, where,
-                             f"{desc} from pair {len(done['points'])}", along=along)
-        done["points"] += _long_where_no_orbit(part, found, settings, where)
-        done["wall_s"] += time.perf_counter() - began
-        partial.write_bytes(pickle.dumps(done))
-    return done["points"], done["wall_s"]
-
-
 def run_scan(out: Path, waveform: str, name: str, values: list[float],
              where: Executor, settings: Settings, resume: bool, chunk: int = 50) -> None:
     """The scan of one level, 50 points (two chains per worker) at a time."""
@@ -116,7 +90,7 @@ def run_scan(out: Path, waveform: str, name: str, values: list[float],
     base = {"waveform": WAVEFORMS[waveform]}
     common, sides = level(name, base)
     pairs = scan_pairs({**base, **common}, "n", values, sides)
-    points, wall = _measured(partial, pairs, settings, where, resume, chunk,
+    points, wall = compare_resumable(partial, pairs, settings, where, resume, chunk,
                              f"scan {waveform} {name}", along="n")
     result = ScanResult("n", np.asarray(values), points)
     # the regime of each side: where shooting found no orbit a side was simulated
@@ -127,46 +101,6 @@ def run_scan(out: Path, waveform: str, name: str, values: list[float],
                                         "bands": result.bands(), "overrides": common})
     partial.unlink()
     print(f"scan {waveform} {name}: {wall:.0f} s, bands {result.bands()}", flush=True)
-
-
-def _long_where_no_orbit(pairs: list, found: list[Comparison], settings: Settings,
-                         where: Executor) -> list[Comparison]:
-    """The periodic regime's points where shooting found no stable orbit, or one whose
-    residual is above RESIDUAL_GATE, simulated for fallback_seconds instead (their regime
-    column says so): with the wall memories the slowest multipliers reach 0.98 per
-    period, and the map is too far from linear for Anderson at some frequencies; a long
-    run settles where shooting does not."""
-    jobs = {(i, k): LongJob(dict(pairs[i][k]), settings, fallback_seconds(pairs[i]))
-            for i, c in enumerate(found) for k, side in enumerate((c.a, c.b))
-            if _no_orbit(side)}
-    # only the sides without an orbit, the longest runs first so that none is left last
-    order = sorted(jobs, key=lambda key: -jobs[key].end)
-    again = dict(zip(order, map_ordered(run_long, [jobs[key] for key in order], where,
-                                        "long runs where shooting found no orbit"),
-                     strict=True))
-    return [Comparison(again.get((i, 0), c.a), again.get((i, 1), c.b), c.near_zero)
-            for i, c in enumerate(found)]
-
-
-def settings_for(regime: str) -> Settings:
-    """The runs' settings. Shooting here starts cold from a second simulated (the map's
-    section begins there) instead of from 3 periods, and does not search for
-    subharmonics: measured at level (c), 96-102 Hz, Model 1, a chain started so
-    converged at all 7 points in 79 s, within 0.2 % of 4 s runs, where from 3 periods
-    every point failed, and each failure's subharmonic and cold retries cost minutes
-    before the 4 s run that decides anyway (the wall's heat memory relaxes in 0.2 to
-    1 s, the cold start's 3 periods leave it far from its orbit)."""
-    if regime != "periodic":
-        return Settings(regime=regime)
-    return Settings(regime=regime, rule=RepeatRule(min_time=COLD_START),
-                    shooting=Options(subharmonics=1))
-
-
-def _no_orbit(side: Periodic) -> bool:
-    """A side that shooting did not settle as a stable orbit of the PWM period within
-    RESIDUAL_GATE: the long run decides it."""
-    return side.regime == "periodic" and (not side.periodic
-                                          or side.residual > RESIDUAL_GATE)
 
 
 def run_cases(out: Path, waveform: str, where: Executor, settings: Settings,
@@ -181,7 +115,7 @@ def run_cases(out: Path, waveform: str, where: Executor, settings: Settings,
             keys.append((case, name))
             pairs.append(model_pair({**base, **common}, sides))
     path = out / f"cases_{waveform}.csv"
-    points, wall = _measured(path.with_suffix(".partial.pkl"), pairs, settings, where,
+    points, wall = compare_resumable(path.with_suffix(".partial.pkl"), pairs, settings, where,
                              resume, len(levels_for(waveform)), f"cases {waveform}")
     columns = {"case": [CASES.index(c) for c, _ in keys],
                "level": [LEVELS.index(n) for _, n in keys],
@@ -261,7 +195,7 @@ def convergence(out: Path, where: Executor, settings: Settings) -> None:
             pairs.append(model_pair({**base, **common}, ({**a, "N_L": n, "N_0": n},
                                                          {**b, "N_L": n})))
     began = time.perf_counter()
-    points = _long_where_no_orbit(pairs, compare_many(pairs, settings, where, "convergence"),
+    points = long_where_no_orbit(pairs, compare_many(pairs, settings, where, "convergence"),
                                   settings, where)
     write_columns(out / "convergence.csv", {
         "waveform": [WAVEFORMS[w] for w, _, _ in keys],

@@ -16,20 +16,22 @@ from pam.studies import model_pair
 from tools.docs.ablation.settings import (
     B_VALVE,
     CASES,
-    COLD_START,
-    FALLBACK,
-    FALLBACK_D,
     LABELS,
     LEVELS,
-    RESIDUAL_GATE,
     SEGMENTS,
     SWITCHING,
     WAVEFORMS,
-    fallback_seconds,
     iso_conductance,
     levels_for,
 )
 from tools.docs.ablation.values import Columns, band_text, flagged
+from tools.docs.regime_runs import (
+    COLD_START,
+    FALLBACK,
+    FALLBACK_D,
+    RESIDUAL_GATE,
+    fallback_seconds,
+)
 
 
 def finished(runs: dict, out: Path) -> str:
