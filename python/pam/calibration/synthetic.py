@@ -36,6 +36,7 @@ class Rig:
     noise: Mapping[str, float] = field(default_factory=lambda: dict(NOISE))
     offset: Mapping[str, float] = field(default_factory=lambda: dict(OFFSET))
     loop: bool = False
+    rtol: float = RTOL  # the FMUs' tolerance: the fits' own, unless the truth is too costly
 
     @property
     def time(self) -> np.ndarray:
@@ -104,7 +105,7 @@ def _fmu_p2(rig: Rig, time: np.ndarray, inputs: Mapping[str, np.ndarray]) -> np.
     step = 1.0 / rig.rate
     result = fmpy.simulate_fmu(str(fmu_path()), start_values=dict(rig.truth),
                                stop_time=float(time[-1]), step_size=step, output_interval=step,
-                               relative_tolerance=RTOL, input=signals, output=["p2"])
+                               relative_tolerance=rig.rtol, input=signals, output=["p2"])
     return np.interp(time, result["time"], result["p2"])
 
 
@@ -119,5 +120,5 @@ def _loop_channels(rig: Rig, time: np.ndarray) -> dict[str, np.ndarray]:
         ssp = pack(Loop.with_overrides(dict(rig.truth)), Path(folder) / "loop.ssp",
                    stop_time=stop)
         container = build_container(ssp, Path(folder) / "loop.fmu", STEP)
-        trace = run_container(container, stop, STEP, tolerance=RTOL)
+        trace = run_container(container, stop, STEP, tolerance=rig.rtol)
     return {ch: np.interp(time, trace["time"], trace[ch]) for ch in ("p2", "x")}

@@ -8,9 +8,7 @@ minutes on two cores.
 
 from __future__ import annotations
 
-import contextlib
 import datetime
-import io
 import json
 import os
 import platform
@@ -18,13 +16,12 @@ import time
 
 import numpy as np
 
-from pam.cli import main as pam
 from pam.criteria import Comparison
 from pam.engine import Executor
 from pam.model import PAPER_CASES
 from pam.regime import LONG, Settings, long_comparisons
 from pam.studies import compare_many, model_pair, scan_pairs, write_columns
-from tools import REPO
+from tools.docs.commands import cli
 from tools.docs.periodic.settings import (
     EARLY,
     FIGURES,
@@ -34,18 +31,6 @@ from tools.docs.periodic.settings import (
     RESULTS,
     SCANS,
 )
-
-
-def cli(args: list[str]) -> tuple[str, float]:
-    """One `pam` command, its printed output and wall time."""
-    out = io.StringIO()
-    began = time.perf_counter()
-    with contextlib.redirect_stdout(out):
-        status = pam(args)
-    if status:
-        raise SystemExit(f"pam {' '.join(args)} failed with status {status}")
-    # the folders relative to the repository: no machine's paths in the committed files
-    return out.getvalue().replace(f"{REPO}{os.sep}", ""), time.perf_counter() - began
 
 
 def _columns(study: str, xs: list[float], shot: list[Comparison], long: list[Comparison],
