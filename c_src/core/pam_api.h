@@ -120,8 +120,7 @@ void pam_loop_read(const pam_loop *loop, double *row);
 /* Sets a unit's input that no other unit feeds (pam's p_supply) before the next step, as
  * a master sets an unconnected input: checked, and a changed value restarts the unit.
  * 0, or -1 with a message naming the unit and the value. */
-int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg,
-                       size_t msg_len);
+int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg, size_t msg_len);
 /* The loop's state at its current point: [k, the three values passed (into pam.duty,
  * muscle.p, controller.x), then each unit's FMU-state primary data from offsets[unit]]
  * (pam: t, PWM period, latched duty, valve opening, state vector; muscle: t, x, v;

@@ -227,8 +227,7 @@ static int set_inputs(pam_loop *loop, char *msg, size_t msg_len)
     return 0;
 }
 
-int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg,
-                       size_t msg_len)
+int pam_loop_set_input(pam_loop *loop, int unit, int row, double value, char *msg, size_t msg_len)
 {
     if (!loop) return fail(msg, msg_len, "pam_loop_set_input needs a loop");
     if (unit < 0 || unit >= PAM_LOOP_UNITS)

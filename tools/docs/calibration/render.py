@@ -33,7 +33,8 @@ MODELS = ("truth", *[k for name in COARSE for k in (name, f"{name}-datasheet")])
 
 
 def read(path: Path) -> dict[str, np.ndarray]:
-    table = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8")
+    table = np.genfromtxt(path, delimiter=",", names=True, dtype=None, encoding="utf-8",
+                          deletechars="")
     return {name: np.asarray(table[name]) for name in table.dtype.names}
 
 
