@@ -1,5 +1,5 @@
-/* A minimal FMI 2.0 co-simulation master for the benchmark (bench/run.py builds and
- * runs it): dlopens pam.so, instantiates it, sets a few parameters and calls
+/* A minimal FMI 2.0 co-simulation master, which the benchmark builds and runs:
+ * dlopens pam.so, instantiates it, sets a few parameters and calls
  * fmi2DoStep at a fixed communication step, timed with clock_gettime. In the same
  * process it can run the bare core (libpamcore.so's pam_simulate on the same grid of
  * output times), alternating with the FMU, so that the two are timed side by side.

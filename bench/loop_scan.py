@@ -1,7 +1,7 @@
 """The closed-loop scan of 100 frequencies (`pam loop-scan --points 100`), both regimes
 side by side in one run:
 
-    nice .venv/bin/python bench/loop_scan.py [--points 100] [--container-points 8]
+    nice .venv/bin/python -m bench.loop_scan [--points 100] [--container-points 8]
 
 - periodic: the loops' orbits by shooting (pam.loop.periodic, the units in process) and
   the paper's algorithm by shooting;
@@ -19,19 +19,12 @@ from __future__ import annotations
 import argparse
 import concurrent.futures as cf
 import multiprocessing
-import sys
 import time
 from collections.abc import Callable, Sequence
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
-sys.path.insert(0, str(ROOT / "bench"))
-
-from periodic import cpu_task, machine, profiled  # noqa: E402
-
-from pam.engine import Executor  # noqa: E402
-from pam.loop import (  # noqa: E402
+from bench.toolkit import cpu_task, machine_summary, profiled
+from pam.engine import Executor
+from pam.loop import (
     FLOOR,
     LINES,
     MODELS,
@@ -42,8 +35,8 @@ from pam.loop import (  # noqa: E402
     run_point,
     scan_tasks,
 )
-from pam.loop import periodic as loop_periodic  # noqa: E402
-from pam.regime import CHAIN_POINTS  # noqa: E402
+from pam.loop import periodic as loop_periodic
+from pam.regime import CHAIN_POINTS
 
 TARGET = 30.0  # s on 2 cores
 
@@ -129,14 +122,15 @@ def section(points: int, container_points: int) -> tuple[list[str], float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m bench.loop_scan",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--points", type=int, default=100)
     parser.add_argument("--container-points", type=int, default=8)
     args = parser.parse_args()
-    print(f"# bench/loop_scan.py\n\n{machine()}\n")
+    print(f"# python -m bench.loop_scan\n\n{machine_summary()}\n")
     lines, _ = section(args.points, args.container_points)
     print("\n".join(lines))
-    print(f"\n{machine()}")
+    print(f"\n{machine_summary()}")
 
 
 if __name__ == "__main__":

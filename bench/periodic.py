@@ -1,14 +1,14 @@
 """The periodic regime (Newton shooting) against the simulated one, in one run:
 
-    nice .venv/bin/python bench/periodic.py [--reps 3] [--skip-n32] [--profile]
+    nice .venv/bin/python -m bench.periodic [--reps 3] [--skip-n32] [--profile]
 
-1. the method per state size (bench/periodic_methods.py): period integrations and
+1. the method per state size (bench.periodic_methods): period integrations and
    milliseconds per point of a chain, dense Newton, Newton-Krylov and Anderson;
 2. the 200-frequency x 2-model scan at the Fig. 4b geometry (square valve): serial, on
    2 local workers end to end (pool start included, as `pam scan` prints it) and on 2
    already started workers (the compute alone); target <= 0.5 s on 2 cores;
 3. the same with converged lines N_L = N_0 = 32; target <= 20 s;
-4. the closed-loop scan of 100 frequencies (bench/loop_scan.py); target <= 30 s.
+4. the closed-loop scan of 100 frequencies (bench.loop_scan); target <= 30 s.
 Medians of --reps runs (the N = 32 scans run once each). With --profile, or where a
 target is missed, cProfile of the periodic scan says where its time goes.
 """
@@ -17,40 +17,24 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
-import cProfile
-import io
 import math
 import multiprocessing
-import os
-import platform
-import pstats
 import statistics
-import sys
 import time
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
-sys.path.insert(0, str(ROOT / "bench"))
-
-from periodic_methods import method_table  # noqa: E402
-
-from pam.engine import Executor  # noqa: E402
-from pam.regime import Chain, Job, Settings, chains, run_chain, run_job  # noqa: E402
-from pam.studies import scan, scan_pairs  # noqa: E402
+from bench.loop_scan import section as loop_section
+from bench.periodic_methods import method_table
+from bench.toolkit import cpu_task, machine_summary, profiled
+from pam.engine import Executor
+from pam.regime import Chain, Job, Settings, chains, run_chain, run_job
+from pam.studies import scan, scan_pairs
 
 N_VALUES = [float(v) for v in np.linspace(5, 200, 200)]
 SQUARE: dict[str, float] = {}
 N32 = {"N_L": 32, "N_0": 32}
-
-
-def machine() -> str:
-    one, five, _ = os.getloadavg()
-    return (f"{platform.machine()}, {os.cpu_count()} cores, Python "
-            f"{platform.python_version()}, load average {one:.1f} (1 min) {five:.1f} (5 min)")
 
 
 def median_of(fn: Callable[[], object], reps: int) -> tuple[float, list[float], object]:
@@ -71,16 +55,6 @@ def _tasks(base: dict[str, float], regime: str) -> tuple[Callable, list]:
         return run_chain, [Chain(tuple(configs[i] for i in link), settings)
                            for link in chains(configs, "n")]
     return run_job, [Job(c, settings) for c in configs]
-
-
-def cpu_task(item: tuple[Callable, object]) -> tuple[object, float]:
-    """A task and the CPU seconds it took in its worker: on a shared machine the sum of
-    these over a scan, halved, is what 2 cores of its own would take, where wall times
-    depend on everyone else's load."""
-    task, arg = item
-    began = time.process_time()
-    out = task(arg)
-    return out, time.process_time() - began
 
 
 def _warm_pool() -> cf.ProcessPoolExecutor:
@@ -162,23 +136,9 @@ def _profile(base: dict[str, float], everything: bool = True) -> str:
     return profiled(task, items, 12)
 
 
-def profiled(task: Callable, items: list, top: int) -> str:
-    """cProfile of task(item) for every item, serial: the `top` lines by tottime."""
-    prof = cProfile.Profile()
-    prof.enable()
-    for item in items:
-        task(item)
-    prof.disable()
-    out = io.StringIO()
-    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(top)
-    keep = [line for line in out.getvalue().splitlines()
-            if line.strip() and not line.startswith(("   Ordered", "   List"))]
-    return "\n".join(line.replace(str(ROOT) + "/", "") for line in keep)
-
-
 def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tuple]]:
-    """Both regimes side by side for bench/run.py: its sections (title, body) and, per
-    target, (name, required s, measured s on 2 cores, detail)."""
+    """Both regimes side by side for the whole report (python -m bench): its sections
+    (title, body) and, per target, (name, required s, measured s on 2 cores, detail)."""
     sections, targets = [], []
     scans = [("the 200-frequency x 2-model scan, Fig. 4b geometry, square valve", SQUARE,
               reps, 0.5, True)]
@@ -191,8 +151,6 @@ def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tu
         targets.append((f"periodic regime, {title}", goal, stats["two_cores"],
                         f"CPU of the runs / 2; {stats['warm_wall']:.3g} s wall on 2 warm "
                         "workers"))
-    from loop_scan import section as loop_section  # it imports this module's helpers
-
     lines, two_cores = loop_section(100, 8)
     sections.append(("Periodic against simulated regime: the closed-loop scan of 100 "
                      "frequencies", "\n".join(lines).strip()))
@@ -202,24 +160,23 @@ def regimes(reps: int, n32: bool = True) -> tuple[list[tuple[str, str]], list[tu
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m bench.periodic",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--reps", type=int, default=3)
     parser.add_argument("--skip-n32", action="store_true")
     parser.add_argument("--profile", action="store_true")
     args = parser.parse_args()
-    print(f"# bench/periodic.py\n\n{machine()}\n")
+    print(f"# python -m bench.periodic\n\n{machine_summary()}\n")
     print("\n".join(method_table()))
     lines, stats = scan_section("The 200-frequency x 2-model scan, Fig. 4b geometry, "
                                 "square valve", SQUARE, args.reps, 0.5, args.profile)
     print("\n".join(lines), flush=True)
-    from loop_scan import section as loop_section
-
     print("\n".join(loop_section(100, 8)[0]), flush=True)
     if not args.skip_n32:
         lines, _ = scan_section("The same scan with N_L = N_0 = 32", N32, 1, 20.0,
                                 args.profile, serial_too=False)
         print("\n".join(lines))
-    print(machine())
+    print(machine_summary())
 
 
 if __name__ == "__main__":

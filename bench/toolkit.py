@@ -3,8 +3,11 @@ the tight references, target bookkeeping and Markdown tables."""
 
 from __future__ import annotations
 
+import cProfile
+import io
 import os
 import platform
+import pstats
 import re
 import shutil
 import statistics
@@ -19,12 +22,11 @@ from typing import TypeVar
 
 import numpy as np
 
+from pam.engine import core
+from pam.model import simulate_reference
+
 ROOT = Path(__file__).resolve().parents[1]
 BUILD = ROOT / "build"
-sys.path.insert(0, str(ROOT / "python"))
-
-from pam.engine import core  # noqa: E402
-from pam.model import simulate_reference  # noqa: E402
 
 # The prefix scripts/sundials.sh installs; a checkout without one (a worktree) names
 # another in the environment, as CMake itself reads it.
@@ -33,7 +35,7 @@ WORK = Path(tempfile.mkdtemp(prefix="pam-bench-"))
 P_SUPPLY = 0.5e6
 BDF, ADAMS = 1, 2
 METHOD = {BDF: "BDF", ADAMS: "Adams"}
-MARKER = "<!-- everything below is written by bench/run.py --write -->"
+MARKER = "<!-- everything below is written by python -m bench --write -->"
 T_ = TypeVar("T_")
 
 
@@ -48,6 +50,30 @@ def timed(fn: Callable[[], T_], reps: int) -> tuple[float, T_]:
     return statistics.median(times), result
 
 
+def cpu_task(item: tuple[Callable, object]) -> tuple[object, float]:
+    """A task and the CPU seconds it took in its worker: on a shared machine the sum of
+    these over a scan, halved, is what 2 cores of its own would take, where wall times
+    depend on everyone else's load."""
+    task, arg = item
+    began = time.process_time()
+    out = task(arg)
+    return out, time.process_time() - began
+
+
+def profiled(task: Callable, items: list, top: int) -> str:
+    """cProfile of task(item) for every item, serial: the `top` lines by tottime."""
+    prof = cProfile.Profile()
+    prof.enable()
+    for item in items:
+        task(item)
+    prof.disable()
+    out = io.StringIO()
+    pstats.Stats(prof, stream=out).sort_stats("tottime").print_stats(top)
+    keep = [line for line in out.getvalue().splitlines()
+            if line.strip() and not line.startswith(("   Ordered", "   List"))]
+    return "\n".join(line.replace(str(ROOT) + "/", "") for line in keep)
+
+
 def grid(T: float, step: float = 1e-3) -> np.ndarray:
     return np.linspace(0.0, T, int(round(T / step)) + 1)
 
@@ -59,6 +85,13 @@ def sh(cmd: list[str], **kw: object) -> str:
 def load() -> str:
     one, five, _ = os.getloadavg()
     return f"{one:.2f} (1 min), {five:.2f} (5 min) on {os.cpu_count()} cores"
+
+
+def machine_summary() -> str:
+    """One line: the machine and its load now (the regime benchmarks' header)."""
+    one, five, _ = os.getloadavg()
+    return (f"{platform.machine()}, {os.cpu_count()} cores, Python "
+            f"{platform.python_version()}, load average {one:.1f} (1 min) {five:.1f} (5 min)")
 
 
 def first_line(cmd: list[str]) -> str:

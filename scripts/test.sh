@@ -2,5 +2,5 @@
 # Runs the test suite (after scripts/setup.sh): lint, then pytest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-.venv/bin/ruff check python tests scripts
+.venv/bin/ruff check python tests scripts bench
 .venv/bin/python -m pytest -q tests "$@"

@@ -3,8 +3,10 @@
 Not a test, and CI does not run it. After the README's setup command (which builds
 build/pam.fmu, build/libpamcore.so, build/fmi_script and build/win64/):
 
-    .venv/bin/python bench/run.py --write docs/performance.md    # about 15 minutes
-    .venv/bin/python bench/run.py --quick                         # fewer repeats
+    .venv/bin/python -m bench --write docs/performance.md    # about 15 minutes
+    .venv/bin/python -m bench --quick                         # fewer repeats
+
+from the repository's root (bench/ is a package there, as python/pam is one).
 
 Everything in one run, side by side: the scipy reference, the C core through cffi,
 pam.fmu through fmpy and through the minimal C master of bench/c_master.c (built here
@@ -29,14 +31,14 @@ import sys
 import time
 from pathlib import Path
 
-from callgrind import case, profiles
-from core_study import headline, paper_cases, scipy_ladder, solver_study
-from masters import engine_table, memory, wine_comparison
-from options import option_costs
-from periodic import regimes as periodic_regimes
-from segments import fastest_modes, segment_study
-from studies import band_dense, failure_study, regularisation
-from toolkit import (
+from bench.engines import engine_table, memory, wine_comparison
+from bench.instructions import case, profiles
+from bench.one_cell import headline, paper_cases, scipy_ladder, solver_study
+from bench.periodic import regimes as periodic_regimes
+from bench.physics_options import option_costs
+from bench.segmented_lines import fastest_modes, segment_study
+from bench.solver_studies import band_dense, failure_study, regularisation
+from bench.toolkit import (
     ADAMS,
     BDF,
     BUILD,
@@ -149,7 +151,7 @@ def cli_startup(reps: int) -> tuple[str, Target]:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(prog="python -m bench", description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="fewer repeats (noisier)")
     ap.add_argument("--write", type=Path, metavar="MD",
                     help="replace what follows the marker line in MD (docs/performance.md) "
@@ -243,7 +245,7 @@ def main() -> None:
 def report(write: Path | None, reps: int, start_load: str, targets: list[Target],
            notes: list[str], sections: list[tuple[str, str]]) -> None:
     out = io.StringIO()
-    out.write("# The latest run\n\nProduced by `bench/run.py`; every figure below comes from "
+    out.write("# The latest run\n\nProduced by `python -m bench`; every figure below comes from "
               "one run of it, side by side on this machine:\n\n")
     out.write("\n".join(machine()) + "\n")
     out.write(f"- load average: {start_load} at the start, {load()} at the end\n\n"

@@ -8,8 +8,7 @@ import statistics
 import time
 from collections.abc import Hashable
 
-from toolkit import ADAMS, BDF, METHOD, References, Target, err, grid, md_table, timed
-
+from bench.toolkit import ADAMS, BDF, METHOD, References, Target, err, grid, md_table, timed
 from pam.engine import core
 from pam.model import simulate_reference
 

@@ -8,7 +8,18 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from toolkit import ADAMS, BDF, P_SUPPLY, ROOT, WORK, cmake_variant, md_table, run_core_lib, sh
+
+from bench.toolkit import (
+    ADAMS,
+    BDF,
+    P_SUPPLY,
+    ROOT,
+    WORK,
+    cmake_variant,
+    md_table,
+    run_core_lib,
+    sh,
+)
 
 BAND_SCRIPT = """
 import time, numpy as np, statistics

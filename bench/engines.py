@@ -12,9 +12,9 @@ from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from core_study import WAVES, core_point, scipy_point
-from toolkit import BUILD, WORK, References, Target, err, have, md_table, sh, timed
 
+from bench.one_cell import WAVES, core_point, scipy_point
+from bench.toolkit import BUILD, WORK, References, Target, err, have, md_table, sh, timed
 from pam.engine import fmu
 
 FMU_GOAL = 200.0

@@ -6,8 +6,7 @@ from __future__ import annotations
 import statistics
 import time
 
-from toolkit import grid, md_table
-
+from bench.toolkit import grid, md_table
 from pam.engine import core
 
 N, T = 32, 0.5

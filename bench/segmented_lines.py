@@ -6,9 +6,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from core_study import WAVES, core_points, setting
-from toolkit import ADAMS, BDF, WORK, References, Target, md_table, run_core_lib
 
+from bench.one_cell import WAVES, core_points, setting
+from bench.toolkit import ADAMS, BDF, WORK, References, Target, md_table, run_core_lib
 from pam.engine import core
 
 N, T = 32, 0.5

@@ -9,7 +9,7 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-from toolkit import BUILD, METHOD, WORK, have, md_table
+from bench.toolkit import BUILD, METHOD, WORK, have, md_table
 
 # Function-name patterns, first match wins: SUNDIALS' own kernels by their prefixes,
 # then whatever else lives in the core library (the model and its solver glue).
