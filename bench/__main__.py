@@ -22,132 +22,23 @@ C core itself at rtol 1e-10 for segmented lines.
 from __future__ import annotations
 
 import argparse
-import io
-import os
 import re
 import shutil
-import statistics
 import sys
-import time
 from pathlib import Path
 
-from bench.engines import engine_table, memory, wine_comparison
+from bench.builds import ROOT, WORK, build_master, cmake_variant, stale_build
+from bench.commands import cli_startup, scan_timing
+from bench.core_runs import ADAMS, BDF, References
+from bench.engines import engine_table, memory
 from bench.instructions import case, profiles
 from bench.one_cell import headline, paper_cases, scipy_ladder, solver_study
 from bench.periodic import regimes as periodic_regimes
 from bench.physics_options import option_costs
+from bench.report import Target, load, report
 from bench.segmented_lines import fastest_modes, segment_study
 from bench.solver_studies import band_dense, failure_study, regularisation
-from bench.toolkit import (
-    ADAMS,
-    BDF,
-    BUILD,
-    MARKER,
-    ROOT,
-    WORK,
-    References,
-    Target,
-    build_master,
-    cmake_variant,
-    load,
-    machine,
-    md_table,
-    run_core_lib,
-    sh,
-    stale_build,
-)
-
-SCAN_GOAL = 2.0
-SCAN_SCRIPT = """
-import sys, time, numpy as np
-from pam.engine import Executor
-from pam.regime import Settings
-from pam.studies import scan
-base, workers = {"solver": 2.0} if sys.argv[1] == "adams" else {}, int(sys.argv[2])
-t0 = time.perf_counter()
-r = scan(base, "n", np.linspace(5.0, 200.0, 200), Settings(engine="cffi"),
-         Executor(workers=workers, progress=False))
-dt = time.perf_counter() - t0
-periodic = sum(p.a.periodic and p.b.periodic for p in r.points)
-sim = sum(p.a.time + p.b.time for p in r.points)
-bands = ", ".join(f"{lo:.1f}-{hi:.1f}" for lo, hi in r.bands())
-div = ",".join(f"{p.divergence:.6g}" for p in r.points)
-print(dt, periodic, sim, bands, div, sep=";")
-"""
-PROFILE_SCAN = """
-import cProfile, pstats, numpy as np
-from pam.engine import Executor
-from pam.regime import Settings
-from pam.studies import scan
-prof = cProfile.Profile()
-prof.runcall(scan, {}, "n", np.linspace(5.0, 200.0, 200), Settings(engine="cffi"),
-             Executor(workers=1, progress=False))
-st = pstats.Stats(prof).stats
-total = sum(v[2] for v in st.values())
-solver = sum(v[2] for k, v in st.items() if k[0].endswith("core.py") and k[2] == "advance")
-print(total, solver)
-"""
-
-
-def scan_timing(reps: int) -> tuple[str, Target]:
-    """Default settings and Adams (`--set solver=2`), serial and on 2 workers, each run
-    in a fresh process as `pam scan` is (its process pool starts within the time)."""
-    names = {"default": "default (BDF)", "adams": "Adams (--set solver=2)"}
-    configs = [(s, w) for s in names for w in (1, 2)]
-    runs: dict[tuple[str, int], list[float]] = {c: [] for c in configs}
-    info, divergence = {}, {}
-    for _ in range(reps):
-        for c in configs:
-            out = sh([sys.executable, "-c", SCAN_SCRIPT, c[0], str(c[1])],
-                     env=dict(os.environ, PYTHONPATH=str(ROOT / "python")))
-            dt, periodic, sim, bands, div = out.strip().split(";")
-            runs[c].append(float(dt))
-            info[c] = (int(periodic), float(sim), bands)
-            divergence[c[0]] = [float(x) for x in div.split(",")]
-    rows = []
-    for c, times in runs.items():
-        moved = max(abs(a - b) for a, b in zip(divergence[c[0]], divergence["default"],
-                                               strict=True))
-        rows.append([names[c[0]], c[1], statistics.median(times), len(times), info[c][0],
-                     info[c][1], info[c][2], f"{moved:.2f}"])
-    total, solver = (float(x) for x in run_core_lib(BUILD / "libpamcore.so",
-                                                   PROFILE_SCAN).split())
-    text = md_table(["settings", "workers", "wall s (median)", "runs",
-                     "points periodic (of 200)", "simulated s (both models)",
-                     "undesirable bands Hz",
-                     "max divergence change against the default, points of %"], rows)
-    text += (f"\n\nSerial scan under cProfile: {100 * solver / total:.0f} % of its "
-             f"{total:.1f} s inside the C core (core.Run.advance), the rest in Python. "
-             f"Load average at the end: {load()}.")
-    adams = statistics.median(runs[("adams", 2)])
-    figure = statistics.median(runs[("default", 2)])
-    return text, Target("200-frequency x 2-model scan on 2 cores (defaults)", SCAN_GOAL,
-                        figure, "s", higher_is_better=False,
-                        detail=f"{adams:.3g} s with --set solver=2, " + (
-                            "same bands" if info[("adams", 2)][2] == info[("default", 2)][2]
-                            else "other bands"))
-
-
-STARTUP_GOAL = 0.3
-
-
-def cli_startup(reps: int) -> tuple[str, Target]:
-    """`pam --help` and `pam --version` through the console script, each a fresh
-    process as a user runs it: a subcommand's module, and the library under it, is
-    imported only when that subcommand runs."""
-    pam = Path(sys.executable).parent / "pam"
-    runs: dict[str, list[float]] = {"--help": [], "--version": []}
-    for _ in range(reps):
-        for option, times in runs.items():
-            began = time.perf_counter()
-            sh([str(pam), option])
-            times.append(time.perf_counter() - began)
-    rows = [[f"pam {option}", statistics.median(times), min(times), max(times), len(times)]
-            for option, times in runs.items()]
-    slower = max(statistics.median(times) for times in runs.values())
-    return (md_table(["command", "wall s (median)", "min", "max", "runs"], rows),
-            Target("`pam --help` and `pam --version` (the slower)", STARTUP_GOAL, slower, "s",
-                   higher_is_better=False))
+from bench.wine import wine_comparison
 
 
 def main() -> None:
@@ -240,31 +131,6 @@ def main() -> None:
         sections.append(("The orifice regularisation width (Model 1, 0.5 s)", regularisation()))
     report(args.write, reps, start_load, targets, notes, sections)
     shutil.rmtree(WORK, ignore_errors=True)
-
-
-def report(write: Path | None, reps: int, start_load: str, targets: list[Target],
-           notes: list[str], sections: list[tuple[str, str]]) -> None:
-    out = io.StringIO()
-    out.write("# The latest run\n\nProduced by `python -m bench`; every figure below comes from "
-              "one run of it, side by side on this machine:\n\n")
-    out.write("\n".join(machine()) + "\n")
-    out.write(f"- load average: {start_load} at the start, {load()} at the end\n\n"
-              f"Repeats per timing: {reps} (median) unless a table says otherwise. The "
-              "machine is shared and noisy: read the ratios measured within this run.\n\n")
-    out.write("## Targets\n\n" + md_table(
-        ["target", "required", "measured", "ratio (>= 1 met)", "verdict",
-         "load (1 min) when measured", "setting, notes"],
-        [t.row() for t in targets]) + "\n\n" + "".join(f"{n}\n\n" for n in notes))
-    for title, body in sections:
-        out.write(f"## {title}\n\n{body}\n\n")
-    text = out.getvalue().rstrip() + "\n"
-    if not write:
-        print(text, end="")
-        return
-    old = write.read_text() if write.exists() else ""
-    notes = old.split(MARKER)[0] if MARKER in old else old
-    write.write_text(notes.rstrip() + "\n\n" + MARKER + "\n\n" + text)
-    print(f"wrote {write}")
 
 
 if __name__ == "__main__":

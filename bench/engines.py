@@ -1,37 +1,42 @@
-"""The FMU driven by masters: fmpy, the C master of bench/c_master.c (against the bare
-core in the same process), its memory, and the win64 binary under wine against the
-linux64 one through the project's fmi_script."""
+"""Every engine at the FMU's defaults: the core through cffi, the scipy reference, the
+FMU through fmpy and through the C master of bench/c_master.c (against the bare core in
+the same process); and the memory of one FMU instance."""
 
 from __future__ import annotations
 
-import os
-import statistics
-import subprocess
-import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-from bench.one_cell import WAVES, core_point, scipy_point
-from bench.toolkit import BUILD, WORK, References, Target, err, have, md_table, sh, timed
+from bench.builds import BUILD, WORK, run_master
+from bench.core_runs import WAVES, References, core_point, err, scipy_point
+from bench.report import Target, md_table
+from bench.timing import timed
 from pam.engine import fmu
 
 FMU_GOAL = 200.0
 ADAMS_N1 = {"solver": 2, "max_order": 5, "rtol": 1e-6}
 ADAMS_N32 = {"solver": 2, "max_order": 4, "rtol": 7e-5}
-VR_P2, VR_MODEL, VR_WAVEFORM, VR_N_L, VR_N_0 = 10, 100, 101, 104, 105
-IO_CASE = "I/O: 60 000 fmi2GetReal calls, one printed line each"
 
 
 def c_master_run(master: Path, guid: str, model: int, wf: int, N: int, T: float, step: float,
                  reps: int, **solver: float) -> tuple[dict[str, str], np.ndarray]:
+    """The FMU and the bare core side by side in the C master: its figures, and the FMU's
+    p2 at every communication point of its last run."""
     trace = WORK / "trace.txt"
-    line = sh([str(master), "both", f"fmu={BUILD / 'pam.so'}", f"core={BUILD / 'libpamcore.so'}",
-               f"guid={guid}", f"model={model}", f"waveform={wf}", f"N={N}", f"T={T}",
-               f"step={step}", f"reps={reps}", f"trace={trace}"] +
-              [f"{k}={v}" for k, v in solver.items()])
-    return dict(item.split("=") for item in line.split()[1:]), np.loadtxt(trace)
+    figures = run_master(master, "both", fmu=BUILD / "pam.so", core=BUILD / "libpamcore.so",
+                         guid=guid, model=model, waveform=wf, N=N, T=T, step=step, reps=reps,
+                         trace=trace, **solver)
+    return figures, np.loadtxt(trace)
+
+
+def master_row(case: str, engine: str, figures: dict[str, str], T: float,
+               error: float) -> list[object]:
+    """A row of the engine table from the C master's figures: the FMU, and its cost over
+    the bare core's in the same process."""
+    fm, cm = float(figures["fmu_median_s"]), float(figures["core_median_s"])
+    return [case, engine, 1e3 * fm / T, T / fm, error, "", "", "",
+            f"{fm / cm:.2f} (core {1e3 * cm / T:.3g} ms/s)"]
 
 
 def engine_table(refs: References, reps: int, master: Path, guid: str) -> tuple[str, Target]:
@@ -54,32 +59,30 @@ def engine_table(refs: References, reps: int, master: Path, guid: str) -> tuple[
                     s = scipy_point(params, T, 1e-6, refs, max(1, reps // 3))
                     rows.append([case, "scipy LSODA rtol 1e-6", s["ms_per_s"], s["rt"],
                                  s["err"]])
-                dt, res = timed(lambda p=params, T=T: fmu.simulate(
+                run = timed(lambda p=params, T=T: fmu.simulate(
                     p, stop_time=T, step=1e-3, outputs=("p2",)), max(1, reps // 3))
-                rows.append([case, "FMU via fmpy, 1 ms", 1e3 * dt / T, T / dt,
-                             err(res["p2"], ref)])
+                rows.append([case, "FMU via fmpy, 1 ms", 1e3 * run.median / T, T / run.median,
+                             err(run.last["p2"], ref)])
                 for step in (1e-3, 1e-4):
                     # a run of N = 1 is milliseconds: more of them steady the median
                     kv, p2 = c_master_run(master, guid, model, wf, N, T, step,
                                           3 * reps if N == 1 else reps)
                     e = err(p2[::10], ref) if step == 1e-4 else err(p2, ref)
-                    fm, cm = float(kv["fmu_median_s"]), float(kv["core_median_s"])
-                    rows.append([case, f"FMU via C master, {step * 1e3:g} ms", 1e3 * fm / T,
-                                 T / fm, e, "", "", "",
-                                 f"{fm / cm:.2f} (core {1e3 * cm / T:.3g} ms/s)"])
+                    rows.append(master_row(case, f"FMU via C master, {step * 1e3:g} ms", kv, T,
+                                           e))
                     if (N, model, wf, step) == (1, 1, 1, 1e-3):
-                        default_rt, default_cpu = T / fm, T / float(kv["fmu_cpu_median_s"])
+                        default_rt = T / float(kv["fmu_median_s"])
+                        default_cpu = T / float(kv["fmu_cpu_median_s"])
                 if model == 1:
                     # the settings the studies below recommend, through the same master
                     alt = ADAMS_N1 if N == 1 else ADAMS_N32
                     kv, p2 = c_master_run(master, guid, model, wf, N, T, 1e-3,
                                           3 * reps if N == 1 else reps, **alt)
-                    fm, cm = float(kv["fmu_median_s"]), float(kv["core_median_s"])
-                    rows.append([case, f"FMU via C master, 1 ms, Adams q<={alt['max_order']} "
-                                 f"rtol {alt['rtol']:.0e}", 1e3 * fm / T, T / fm, err(p2, ref),
-                                 "", "", "", f"{fm / cm:.2f} (core {1e3 * cm / T:.3g} ms/s)"])
+                    rows.append(master_row(case, f"FMU via C master, 1 ms, Adams "
+                                           f"q<={alt['max_order']} rtol {alt['rtol']:.0e}", kv,
+                                           T, err(p2, ref)))
                     if (N, wf) == (1, 1):
-                        adams_rt = T / fm
+                        adams_rt = T / float(kv["fmu_median_s"])
     for r in rows:
         r += [""] * (9 - len(r))
     text = md_table(["case", "engine", "ms per sim s", "x real time", "max err Pa",
@@ -91,149 +94,13 @@ def engine_table(refs: References, reps: int, master: Path, guid: str) -> tuple[
 
 
 def memory(master: Path, guid: str) -> str:
+    """Peak RSS, RSS and heap growth of one instance of the FMU, set up and run to T."""
     rows = []
     for N, T in ((1, 1.0), (32, 0.5)):
-        line = sh([str(master), "mem", f"fmu={BUILD / 'pam.so'}", f"guid={guid}", f"N={N}",
-                   f"T={T}"])
-        kv = {k: int(v) for k, v in (item.split("=") for item in line.split()[1:])}
+        kv = {k: int(v) for k, v in run_master(master, "mem", fmu=BUILD / "pam.so", guid=guid,
+                                                 N=N, T=T).items()}
         rows.append([f"Model 1, N = {N}", kv["hwm_after_kb"] - kv["hwm_before_kb"],
                      kv["rss_after_kb"] - kv["rss_before_kb"],
                      (kv["heap_after_b"] - kv["heap_before_b"]) / 1024])
     return md_table(["one FMU instance", "peak RSS (VmHWM) growth kB",
                      "RSS growth kB", "heap in use kB (mallinfo2)"], rows)
-
-
-# ------------------------------------------------------------------ win64 under wine
-def fmi_script(config: dict[int, int], T: float) -> str:
-    """fmi_script's call language: the configuration, initialisation, T / 1 ms steps."""
-    lines = ["instantiate"] + [f"integer {vr} {v}" for vr, v in config.items()]
-    lines += ["setup 1e-6 0", "enter", "exit", f"step 0.001 {int(round(T / 1e-3))} {VR_P2}",
-              "terminate", "free"]
-    return "\n".join(lines) + "\n"
-
-
-def rows_p2(transcript: str) -> np.ndarray:
-    return np.array([float(ln.split()[2]) for ln in transcript.splitlines()
-                     if ln.startswith("row ")])
-
-
-def wine_comparison(guid: str, reps: int) -> tuple[str, str]:
-    """The same long call scripts through fmi_script on pam.so and, under wine, through
-    fmi_script.exe on pam.dll. Wine's start-up (a process that loads pam.dll and makes
-    one step) is timed on its own and subtracted, and so is the native one."""
-    exe, dll = BUILD / "win64" / "fmi_script.exe", BUILD / "win64" / "pam.dll"
-    native = BUILD / "fmi_script"
-    if not (have("wine") and exe.exists() and dll.exists() and native.exists()):
-        return "Skipped: wine, build/win64/fmi_script.exe, pam.dll or build/fmi_script " \
-            "missing.", "not measured"
-    env = dict(os.environ, WINEDEBUG="-all", WINEPREFIX=str(BUILD / "wine-bench"))
-    cases = {"Model 1, square, N = 1, 60 s": ({VR_MODEL: 1, VR_WAVEFORM: 1}, 60.0),
-             "Model 1, sine, N = 32, 2 s": ({VR_MODEL: 1, VR_WAVEFORM: 2, VR_N_L: 32,
-                                             VR_N_0: 32}, 2.0)}
-
-    def run(platform: str, script: str) -> tuple[float, str]:
-        cmd = ["wine", exe.name, dll.name] if platform == "win64" else [str(native),
-                                                                       str(BUILD / "pam.so")]
-        t0 = time.perf_counter()
-        done = subprocess.run(cmd + [guid], input=script, capture_output=True, text=True,
-                              check=True, env=env, cwd=exe.parent, timeout=300)
-        return time.perf_counter() - t0, done.stdout
-
-    # a persistent wineserver, as a Windows host keeps its services: without it every
-    # process would pay the server's start (seconds), not what a simulation costs
-    Path(env["WINEPREFIX"]).mkdir(parents=True, exist_ok=True)
-    subprocess.run(["wineserver", "-p"], env=env, check=True)
-    try:
-        # the first process creates the prefix and starts wine's services, which keep
-        # the stdio they inherit: give them none, or a later read of a pipe never ends
-        subprocess.run(["wine", exe.name, dll.name, guid], input=fmi_script({}, 1e-3),
-                       env=env, cwd=exe.parent, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL, text=True, check=True, timeout=300)
-        table, ratios = wine_runs(run, cases, reps)
-        return table + "\n\n" + libm_costs(env), ratios
-    finally:
-        subprocess.run(["wineserver", "-k"], env=env, check=False)
-
-
-def wine_runs(run: Callable[[str, str], tuple[float, str]],
-              cases: dict[str, tuple[dict[int, int], float]], reps: int) -> tuple[str, str]:
-    """Median times, alternating the platforms so that both see the same load; each net
-    of its start-up and then also of its printing (the I/O row, per printed line)."""
-    plats = ("linux64", "win64")
-
-    def median_run(script: str) -> tuple[dict[str, float], dict[str, str]]:
-        times: dict[str, list[float]] = {p: [] for p in plats}
-        out = {}
-        for _ in range(reps):
-            for p in plats:
-                dt, out[p] = run(p, script)
-                times[p].append(dt)
-        return {p: statistics.median(v) for p, v in times.items()}, out
-
-    startup, _ = median_run(fmi_script({}, 1e-3))
-    io_lines = 60000
-    io_script = fmi_script({}, 1e-3).replace("terminate", f"get {VR_P2}\n" * io_lines +
-                                             "terminate")
-    io, _ = median_run(io_script)
-    per_line = {p: (io[p] - startup[p]) / io_lines for p in plats}
-    rows: list[list[object]] = [[IO_CASE, io["linux64"], io["linux64"] - startup["linux64"], "",
-                                 io["win64"], io["win64"] - startup["win64"], "", "", ""]]
-    ratios = []
-    for name, (config, T) in cases.items():
-        med, out = median_run(fmi_script(config, T))
-        net = {p: med[p] - startup[p] for p in plats}
-        compute = {p: net[p] - per_line[p] * T / 1e-3 for p in plats}
-        diff = float(np.max(np.abs(rows_p2(out["win64"]) - rows_p2(out["linux64"]))))
-        rows.append([name, med["linux64"], net["linux64"], T / net["linux64"], med["win64"],
-                     net["win64"], T / net["win64"], net["win64"] / net["linux64"],
-                     compute["win64"] / compute["linux64"], diff])
-        ratios.append(f"{net['win64'] / net['linux64']:.2f} ({name}; "
-                      f"{compute['win64'] / compute['linux64']:.2f} net of printing too)")
-    table = md_table(["call script (1 ms steps, BDF, rtol 1e-6)", "linux64 s", "net s",
-                      "x real time", "win64 (wine) s", "net s", "x real time",
-                      "win64 / linux64 (net of start-up)", "... and of printing",
-                      "max |p2 win64 - linux64| Pa"], rows)
-    return table + (f"\n\nNet of start-up: minus the median of {reps} processes that load "
-                    f"the binary and take one step (linux64 {1e3 * startup['linux64']:.1f} ms, "
-                    f"win64 under wine {1e3 * startup['win64']:.1f} ms, wineserver kept "
-                    "running). Net of printing: minus the per-line cost of the I/O row times "
-                    "the lines the script prints (one per step). The p2 difference is the "
-                    "two compilers' and C libraries' rounding carried through the adaptive "
-                    "steps, within the tolerance's error."), "; ".join(ratios)
-
-
-LIBM_PROBE = r"""
-#include <math.h>
-#include <stdio.h>
-#include <time.h>
-int main(void)
-{
-    volatile double acc = 0.0;
-    clock_t c = clock();
-    for (int i = 0; i < 10000000; ++i) acc += pow(1.0 + i * 1e-8, 1.0 / 7.0);
-    const double p = (double)(clock() - c) / CLOCKS_PER_SEC;
-    c = clock();
-    for (int i = 0; i < 10000000; ++i) acc += sqrt(1.0 + i * 1e-8);
-    printf("%g %g %g\n", 100.0 * p, 100.0 * (double)(clock() - c) / CLOCKS_PER_SEC, acc);
-    return 0;
-}
-"""
-
-
-def libm_costs(env: dict[str, str]) -> str:
-    """pow and sqrt per call, built by each platform's compiler as the FMU is: the
-    orifice law calls pow on every backward flow, sqrt on every flow."""
-    src = WORK / "libm_probe.c"
-    src.write_text(LIBM_PROBE)
-    native, win = WORK / "libm_probe", WORK / "libm_probe.exe"
-    try:
-        subprocess.run(["cc", "-O3", str(src), "-o", str(native), "-lm"], check=True)
-        subprocess.run(["x86_64-w64-mingw32-gcc", "-O3", "-static", str(src), "-o", str(win)],
-                       check=True)
-        a = sh([str(native)]).split()
-        b = subprocess.run(["wine", str(win)], check=True, capture_output=True, text=True,
-                           env=env, timeout=120).stdout.split()
-    except (OSError, subprocess.CalledProcessError) as e:
-        return f"libm probe not run: {e}"
-    return (f"Per call (10^7 calls, gcc/glibc against mingw-w64 under wine): pow {a[0]} ns "
-            f"against {b[0]} ns, sqrt {a[1]} ns against {b[1]} ns.")

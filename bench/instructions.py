@@ -5,11 +5,12 @@ the engine table) with collection on inside pam_simulate only."""
 from __future__ import annotations
 
 import re
-import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-from bench.toolkit import BUILD, METHOD, WORK, have, md_table
+from bench.builds import BUILD, WORK, have, master_call, master_figures, sh
+from bench.core_runs import setting
+from bench.report import md_table
 
 # Function-name patterns, first match wins: SUNDIALS' own kernels by their prefixes,
 # then whatever else lives in the core library (the model and its solver glue).
@@ -51,12 +52,10 @@ class Profile:
 def profile(master: Path, label: str, args: dict[str, object]) -> Profile:
     out = WORK / f"callgrind_{len(label)}_{abs(hash(label))}.out"
     cmd = ["valgrind", "--tool=callgrind", "--toggle-collect=pam_simulate",
-           f"--callgrind-out-file={out}", str(master), "core",
-           f"core={BUILD / 'libpamcore.so'}", "reps=1"] + [f"{k}={v}" for k, v in args.items()]
-    done = subprocess.run(cmd, check=True, capture_output=True, text=True)
-    stats = dict(kv.split("=") for kv in done.stdout.split()[1:])
-    text = subprocess.run(["callgrind_annotate", "--threshold=100", str(out)], check=True,
-                          capture_output=True, text=True).stdout
+           f"--callgrind-out-file={out}"] + master_call(
+               master, "core", core=BUILD / "libpamcore.so", reps=1, **args)
+    stats = master_figures(sh(cmd))
+    text = sh(["callgrind_annotate", "--threshold=100", str(out)])
     groups: dict[str, int] = {}
     top: list[tuple[int, str]] = []
     for line in text.splitlines():
@@ -90,6 +89,6 @@ def profiles(master: Path, cases: list[tuple[str, dict[str, object]]]) -> str:
 
 def case(label: str, model: int, wf: int, N: int, T: float, solver: int, order: int,
          rtol: float) -> tuple[str, dict[str, object]]:
-    full = f"{label}: {METHOD[solver]} q<={order} rtol {rtol:.0e}, {T:g} s"
+    full = f"{label}: {setting(solver, order, rtol)}, {T:g} s"
     return full, {"model": model, "waveform": wf, "N": N, "T": T, "solver": solver,
                   "max_order": order, "rtol": rtol}

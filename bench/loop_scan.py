@@ -17,12 +17,11 @@ missed, cProfile says where a converged-lines chain spends its time.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
-import multiprocessing
 import time
 from collections.abc import Callable, Sequence
 
-from bench.toolkit import cpu_task, machine_summary, profiled
+from bench.report import machine_summary
+from bench.timing import cpu_seconds, profiled, worker_pool
 from pam.engine import Executor
 from pam.loop import (
     FLOOR,
@@ -43,9 +42,9 @@ TARGET = 30.0  # s on 2 cores
 
 def _cpu(task: Callable, items: Sequence) -> float:
     """CPU seconds of the tasks in 2 warm workers."""
-    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("forkserver")) as pool:
-        list(pool.map(cpu_task, [(task, items[0])] * 2))  # imports, first runs
-        return sum(c for _, c in pool.map(cpu_task, [(task, x) for x in items]))
+    with worker_pool() as pool:
+        cpu_seconds(pool, task, [items[0]] * 2)  # imports, first runs
+        return cpu_seconds(pool, task, items)
 
 
 def _loop_runs(values: list[float], runner: str) -> tuple[Callable, list]:

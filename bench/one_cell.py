@@ -4,15 +4,20 @@ on every paper case."""
 
 from __future__ import annotations
 
-import statistics
-import time
-from collections.abc import Hashable
+from bench.core_runs import (
+    ADAMS,
+    BDF,
+    METHOD,
+    WAVES,
+    References,
+    core_point,
+    ladder,
+    scipy_point,
+    setting,
+)
+from bench.report import Target, md_table
+from pam.model import PAPER_CASES
 
-from bench.toolkit import ADAMS, BDF, METHOD, References, Target, err, grid, md_table, timed
-from pam.engine import core
-from pam.model import simulate_reference
-
-WAVES = {1: "square", 2: "sine"}
 SOLVER_LADDER = [(BDF, 5), (BDF, 4), (BDF, 3), (ADAMS, 5), (ADAMS, 4), (ADAMS, 3),
                  (ADAMS, 2)]
 RTOL_LADDER = [3e-5, 2e-5, 1e-5, 5e-6, 3e-6, 1e-6]
@@ -20,69 +25,17 @@ SCIPY_RTOLS = [1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7]
 CORE_GOAL, SCIPY_GOAL, ERR_GOAL = 500.0, 50.0, 50.0
 
 
-def figures(params: dict, T: float, dt: float, out: dict, st: core.Stats,
-            refs: References, cpu: float = float("nan")) -> dict:
-    return {"ms_per_s": 1e3 * dt / T, "rt": T / dt, "cpu_rt": T / cpu,
-            "err": err(out["p2"], refs.get(params, T)),
-            "steps": st.steps / T, "rhs": st.rhs_evals / T, "etf": st.err_test_fails / T,
-            "ncf": st.nonlin_conv_fails / T, "jac": st.jac_evals / T}
-
-
-def core_point(params: dict, T: float, rtol: float, refs: References, reps: int) -> dict:
-    t = grid(T)
-    dt, (out, st) = timed(lambda: core.simulate(params, t, rtol=rtol), reps)
-    return figures(params, T, dt, out, st, refs)
-
-
-def core_points(points: dict[Hashable, tuple[dict, float]], T: float, refs: References,
-                reps: int) -> dict[Hashable, dict]:
-    """Several (params, rtol) side by side: each repetition runs every point once, so
-    that a burst of load on the shared machine falls on all of them alike."""
-    t = grid(T)
-    for params, _ in points.values():
-        refs.get(params, T)
-    times: dict[Hashable, list[float]] = {k: [] for k in points}
-    cpus: dict[Hashable, list[float]] = {k: [] for k in points}
-    last = {}
-    for _ in range(reps):
-        for key, (params, rtol) in points.items():
-            t0, c0 = time.perf_counter(), time.process_time()
-            last[key] = core.simulate(params, t, rtol=rtol)
-            times[key].append(time.perf_counter() - t0)
-            cpus[key].append(time.process_time() - c0)
-    return {k: figures(points[k][0], T, statistics.median(times[k]), *last[k], refs,
-                       statistics.median(cpus[k])) for k in points}
-
-
-def scipy_point(params: dict, T: float, rtol: float, refs: References, reps: int) -> dict:
-    t = grid(T)
-    dt, out = timed(lambda: simulate_reference(params, t, rtol=rtol, method="LSODA"), reps)
-    return {"ms_per_s": 1e3 * dt / T, "rt": T / dt, "err": err(out["p2"], refs.get(params, T))}
-
-
-def setting(solver: int, order: int, rtol: float) -> str:
-    return f"{METHOD[solver]} q<={order} rtol {rtol:.0e}"
-
-
 def solver_study(refs: References, reps: int) -> tuple[str, dict]:
     """Every method, order and rtol on both waveforms; the fastest setting whose worst
     error over the two is within ERR_GOAL."""
-    rows, best, results = [], None, {}
-    measured = core_points({(solver, order, rtol, wf): (
-        {"model": 1, "waveform": wf, "solver": solver, "max_order": order}, rtol)
-        for solver, order in SOLVER_LADDER for rtol in RTOL_LADDER for wf in WAVES},
-        1.0, refs, reps)
-    for solver, order in SOLVER_LADDER:
-        for rtol in RTOL_LADDER:
-            pts = {wf: measured[(solver, order, rtol, wf)] for wf in WAVES}
-            results[(solver, order, rtol)] = pts
-            worst = max(p["err"] for p in pts.values())
-            slowest = max(p["ms_per_s"] for p in pts.values())
-            rows.append([METHOD[solver], order, f"{rtol:.0e}"] + [
-                x for p in pts.values()
-                for x in (p["ms_per_s"], p["err"], p["steps"], p["etf"], p["ncf"])])
-            if worst <= ERR_GOAL and (best is None or slowest < best[0]):
-                best = (slowest, solver, order, rtol)
+    results, best = ladder([(solver, order, rtol) for solver, order in SOLVER_LADDER
+                            for rtol in RTOL_LADDER],
+                           {wf: {"model": 1, "waveform": wf} for wf in WAVES}, 1.0, refs,
+                           reps, ERR_GOAL)
+    rows = [[METHOD[solver], order, f"{rtol:.0e}"] + [
+        x for p in results[(solver, order, rtol)].values()
+        for x in (p["ms_per_s"], p["err"], p["steps"], p["etf"], p["ncf"])]
+        for (solver, order, rtol) in results]
     head = ["method", "max_order", "rtol"] + [
         f"{w} {c}" for w in WAVES.values()
         for c in ("ms/s", "err Pa", "steps/s", "etf/s", "ncf/s")]
@@ -136,7 +89,6 @@ def headline(study: dict, sp: dict) -> tuple[str, list[Target]]:
 
 def paper_cases(refs: References, reps: int) -> str:
     """Every paper case at rtol 1e-6, 0.5 s: the candidate defaults side by side."""
-    from pam.model import PAPER_CASES
     configs = ((BDF, 5), (ADAMS, 5), (ADAMS, 3))
     rows = []
     for case in sorted(PAPER_CASES):

@@ -16,18 +16,16 @@ target is missed, cProfile of the periodic scan says where its time goes.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
-import math
-import multiprocessing
 import statistics
-import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
 from bench.loop_scan import section as loop_section
 from bench.periodic_methods import method_table
-from bench.toolkit import cpu_task, machine_summary, profiled
+from bench.report import machine_summary
+from bench.timing import Runs, cpu_seconds, profiled, timed, worker_pool
 from pam.engine import Executor
 from pam.regime import Chain, Job, Settings, chains, run_chain, run_job
 from pam.studies import scan, scan_pairs
@@ -35,15 +33,6 @@ from pam.studies import scan, scan_pairs
 N_VALUES = [float(v) for v in np.linspace(5, 200, 200)]
 SQUARE: dict[str, float] = {}
 N32 = {"N_L": 32, "N_0": 32}
-
-
-def median_of(fn: Callable[[], object], reps: int) -> tuple[float, list[float], object]:
-    times, result = [], None
-    for _ in range(reps):
-        began = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - began)
-    return statistics.median(times), times, result
 
 
 def _tasks(base: dict[str, float], regime: str) -> tuple[Callable, list]:
@@ -57,10 +46,27 @@ def _tasks(base: dict[str, float], regime: str) -> tuple[Callable, list]:
     return run_job, [Job(c, settings) for c in configs]
 
 
-def _warm_pool() -> cf.ProcessPoolExecutor:
-    pool = cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("forkserver"))
-    list(pool.map(run_job, [Job({"n": 200.0}, Settings())] * 4))  # imports, first runs
-    return pool
+def _warm_workers(task: Callable, items: list, reps: int) -> tuple[Runs, float]:
+    """The tasks on 2 already started workers, reps rounds: the rounds' wall times, and
+    the median over the rounds of the CPU seconds of the tasks."""
+    spent: list[float] = []
+    with worker_pool() as pool:
+        list(pool.map(run_job, [Job({"n": 200.0}, Settings())] * 4))  # imports, first runs
+        warm = timed(lambda: spent.append(cpu_seconds(pool, task, items)), reps)
+    return warm, statistics.median(spent)
+
+
+@dataclass
+class _Regime:
+    """One regime's scan: serial (None where not run), on 2 fresh workers end to end, on
+    2 warm workers; its period integrations, simulated and CPU seconds."""
+
+    serial: Runs | None
+    pooled: Runs
+    warm: Runs
+    periods: int
+    seconds: float
+    cpu: float
 
 
 def _count(points: list) -> tuple[int, float]:
@@ -77,54 +83,47 @@ def scan_section(title: str, base: dict[str, float], reps: int, target: float,
     `serial_too` the serial column repeats the end-to-end one's result (a scan of the
     converged lines takes minutes)."""
     lines = [f"## {title}", ""]
-    rows = {}
+    rows: dict[str, _Regime] = {}
     for regime in ("simulate", "periodic"):
         settings = Settings(regime=regime)
-        pooled = median_of(lambda s=settings: scan(base, "n", N_VALUES, s, Executor(
+        pooled = timed(lambda s=settings: scan(base, "n", N_VALUES, s, Executor(
             2, progress=False)), reps)
-        serial = median_of(lambda s=settings: scan(base, "n", N_VALUES, s, Executor(
-            1, progress=False)), reps) if serial_too else (math.nan, [], pooled[2])
-        task, items = _tasks(base, regime)
-        cpu: list[float] = []
-        with _warm_pool() as pool:
-            def compute(t: Callable = task, i: list = items,
-                        p: cf.ProcessPoolExecutor = pool, spent: list[float] = cpu) -> None:
-                spent.append(sum(c for _, c in p.map(cpu_task, [(t, x) for x in i])))
-            warm = median_of(compute, reps)
-        periods, seconds = _count(pooled[2].points)
-        rows[regime] = (serial, pooled, warm, periods, seconds, pooled[2],
-                        statistics.median(cpu))
+        serial = timed(lambda s=settings: scan(base, "n", N_VALUES, s, Executor(
+            1, progress=False)), reps) if serial_too else None
+        warm, cpu = _warm_workers(*_tasks(base, regime), reps)
+        rows[regime] = _Regime(serial, pooled, warm, *_count(pooled.last.points), cpu)
     lines.append("| regime | serial, wall | 2 workers, end to end, wall | 2 warm workers, "
                  "wall | CPU of the runs / 2 | period integrations | simulated s |")
     lines.append("|---|---|---|---|---|---|---|")
-    for regime, (serial, pooled, warm, periods, seconds, _, cpu_s) in rows.items():
-        alone = "not run" if math.isnan(serial[0]) else f"{serial[0]:.2f} s"
-        lines.append(f"| {regime} | {alone} | {pooled[0]:.2f} s | {warm[0]:.2f} s "
-                     f"| {cpu_s / 2:.2f} s | {periods} | {seconds:.1f} |")
-    sim, per = rows["simulate"][5], rows["periodic"][5]
+    for regime, r in rows.items():
+        alone = "not run" if r.serial is None else f"{r.serial.median:.2f} s"
+        lines.append(f"| {regime} | {alone} | {r.pooled.median:.2f} s | {r.warm.median:.2f} s "
+                     f"| {r.cpu / 2:.2f} s | {r.periods} | {r.seconds:.1f} |")
+    sim, per = rows["simulate"].pooled.last, rows["periodic"].pooled.last
     a = np.array([[p.a.amplitude, p.b.amplitude] for p in per.points])
     b = np.array([[p.a.amplitude, p.b.amplitude] for p in sim.points])
     same = sum(x == y for x, y in zip(per.undesirable, sim.undesirable, strict=True))
-    for regime, row in rows.items():
-        each = " / ".join(f"{t:.2f}" for t in row[1][1])
+    for regime, r in rows.items():
+        each = " / ".join(f"{t:.2f}" for t in r.pooled.wall)
         lines.append(f"{regime}, every end-to-end run: {each} s")
     lines.append(f"amplitudes, periodic against simulated: largest difference "
                  f"{100 * np.abs(a / b - 1).max():.2f} %; verdicts equal at {same} of "
                  f"{len(N_VALUES)} points; largest |multiplier| "
                  f"{max(p.a.multiplier for p in per.points):.3f} (Model 1), "
                  f"{max(p.b.multiplier for p in per.points):.3f} (Model 2)")
-    two_cores = rows["periodic"][6] / 2
+    periodic = rows["periodic"]
+    two_cores = periodic.cpu / 2
     met = two_cores <= target
     lines.append(f"target <= {target:g} s on 2 cores (the runs' CPU seconds over 2): "
                  f"{'met' if met else 'MISSED'} ({two_cores:.2f} s; on 2 warm workers of "
-                 f"this shared machine {rows['periodic'][2][0]:.2f} s wall, end to end with "
-                 f"the pool's start {rows['periodic'][1][0]:.2f} s)")
+                 f"this shared machine {periodic.warm.median:.2f} s wall, end to end with "
+                 f"the pool's start {periodic.pooled.median:.2f} s)")
     if profile or not met:
         lines += ["", "cProfile of the periodic scan's chains, serial (tottime, top 12"
                   + ("; the first and the last chain of each model" if not serial_too else "")
                   + "):", "", "```", _profile(base, everything=serial_too), "```"]
-    stats = {"periodic_cpu": rows["periodic"][6], "periodic_periods": rows["periodic"][3],
-             "two_cores": two_cores, "warm_wall": rows["periodic"][2][0]}
+    stats = {"periodic_cpu": periodic.cpu, "periodic_periods": periodic.periods,
+             "two_cores": two_cores, "warm_wall": periodic.warm.median}
     return lines + [""], stats
 
 

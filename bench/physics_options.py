@@ -3,10 +3,9 @@ simulated second, side by side with the paper's laws on the same segmented lines
 
 from __future__ import annotations
 
-import statistics
-import time
-
-from bench.toolkit import grid, md_table
+from bench.core_runs import grid
+from bench.report import md_table
+from bench.timing import side_by_side
 from pam.engine import core
 
 N, T = 32, 0.5
@@ -32,26 +31,21 @@ def option_costs(reps: int) -> str:
     configs = {(model, name): {"model": model, "N_L": N, "N_0": N if model == 1 else 1}
                | extra for model in (1, 2) for name, extra in OPTIONS}
     t = grid(T)
-    cpu: dict[tuple[int, str], list[float]] = {k: [] for k in configs}
-    steps: dict[tuple[int, str], float] = {}
-    for _ in range(reps):
-        for key, params in configs.items():
-            began = time.process_time()
-            _, stats = core.simulate(params, t)
-            cpu[key].append(time.process_time() - began)
-            steps[key] = stats.steps / T
+    runs = side_by_side({key: lambda p=params: core.simulate(p, t)
+                         for key, params in configs.items()}, reps)
     rows = []
     for model in (1, 2):
         base_key = (model, OPTIONS[0][0])
         base_states = core.state_count(configs[base_key])
-        base_cpu = statistics.median(cpu[base_key])
+        base_cpu = runs[base_key].cpu_median
         for name, _ in OPTIONS:
             key = (model, name)
             states = core.state_count(configs[key])
-            per_s = statistics.median(cpu[key]) / T
+            per_s = runs[key].cpu_median / T
             rows.append([f"Model {model}", name, states, states - base_states,
                          f"{per_s:.3g}", f"{1 / per_s:.3g}",
-                         f"{statistics.median(cpu[key]) / base_cpu:.2f}", f"{steps[key]:.0f}"])
+                         f"{runs[key].cpu_median / base_cpu:.2f}",
+                         f"{runs[key].last[1].steps / T:.0f}"])
     return md_table(["model", "options", "states", "states added", "CPU s per simulated s",
                      "x real time (CPU)", "against the paper's laws", "steps per simulated s"],
                     rows) + (f"\n\nMedians of {reps} runs of {T:g} s each, CPU time of this "

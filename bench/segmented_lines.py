@@ -7,8 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
-from bench.one_cell import WAVES, core_points, setting
-from bench.toolkit import ADAMS, BDF, WORK, References, Target, md_table, run_core_lib
+from bench.builds import WORK, run_python
+from bench.core_runs import ADAMS, BDF, WAVES, References, ladder, setting
+from bench.report import Target, md_table
 from pam.engine import core
 
 N, T = 32, 0.5
@@ -19,25 +20,18 @@ LADDER = [(BDF, 5, 1e-6), (BDF, 5, 1e-5), (BDF, 5, 3e-5), (BDF, 5, 1e-4), (BDF, 
           (ADAMS, 3, 7e-5), (ADAMS, 12, 7e-5)]
 
 
-def seg_params(wf: int, **more: int) -> dict:
-    return {"model": 1, "waveform": wf, "N_L": N, "N_0": N} | more
+def seg_params(wf: int) -> dict:
+    return {"model": 1, "waveform": wf, "N_L": N, "N_0": N}
 
 
 def segment_study(refs: References, reps: int) -> tuple[str, Target, dict]:
-    rows, best, results = [], None, {}
-    measured = core_points({(solver, order, rtol, wf): (
-        seg_params(wf, solver=solver, max_order=order), rtol)
-        for solver, order, rtol in LADDER for wf in WAVES}, T, refs, reps)
-    for solver, order, rtol in LADDER:
-        pts = {wf: measured[(solver, order, rtol, wf)] for wf in WAVES}
-        results[(solver, order, rtol)] = pts
-        worst = max(p["err"] for p in pts.values())
-        slowest = max(p["ms_per_s"] for p in pts.values())
-        rows.append([setting(solver, order, rtol)] + [
-            x for p in pts.values()
-            for x in (p["ms_per_s"], p["rt"], p["err"], p["steps"], p["ncf"])])
-        if worst <= SEG_ERR and (best is None or slowest < best[0]):
-            best = (slowest, solver, order, rtol)
+    """Every setting of LADDER on both waveforms; the fastest within SEG_ERR, against the
+    default, as the target; and that setting for the profile section."""
+    results, best = ladder(LADDER, {wf: seg_params(wf) for wf in WAVES}, T, refs, reps,
+                           SEG_ERR)
+    rows = [[setting(*key)] + [x for p in pts.values()
+                               for x in (p["ms_per_s"], p["rt"], p["err"], p["steps"], p["ncf"])]
+            for key, pts in results.items()]
     head = ["setting"] + [f"{w} {c}" for w in WAVES.values()
                           for c in ("ms/s", "x real time", "err Pa", "steps/s", "ncf/s")]
     text = md_table(head, rows)
@@ -83,8 +77,8 @@ def fastest_modes(trace_lib: Path) -> str:
     rows = []
     for wf in WAVES:
         log = WORK / f"modes_{wf}.txt"
-        run_core_lib(trace_lib, TRACE_RUN.format(params=seg_params(wf), T=0.2),
-                     PAM_STEP_TRACE=str(log))
+        run_python(TRACE_RUN.format(params=seg_params(wf), T=0.2), core_lib=trace_lib,
+                   PAM_STEP_TRACE=str(log))
         d = np.loadtxt(log)
         t, h = d[:, 0], d[:, 1]
         picks = np.linspace(len(t) // 4, len(t) - 1, 12).astype(int)

@@ -3,24 +3,15 @@ failures are, and the orifice regularisation width."""
 
 from __future__ import annotations
 
-import os
-import sys
 from pathlib import Path
 
 import numpy as np
 
-from bench.toolkit import (
-    ADAMS,
-    BDF,
-    P_SUPPLY,
-    ROOT,
-    WORK,
-    cmake_variant,
-    md_table,
-    run_core_lib,
-    sh,
-)
+from bench.builds import WORK, cmake_variant, run_python
+from bench.core_runs import ADAMS, BDF, METHOD, WAVES
+from bench.report import md_table
 
+P_SUPPLY = 0.5e6  # p_supply at its default, Pa
 BAND_SCRIPT = """
 import time, numpy as np, statistics
 from pam.engine import core
@@ -42,7 +33,7 @@ def band_dense(reps: int) -> str:
     res = {}
     for name, threshold in (("band", 0), ("dense", 100000)):
         lib = cmake_variant(name, f"-DPAM_BAND_MIN_STATES={threshold}")
-        for line in run_core_lib(lib, script).splitlines():
+        for line in run_python(script, core_lib=lib).splitlines():
             N, n, dt, steps = line.split()
             res.setdefault(int(N), {})[name] = (int(n), float(dt), int(steps))
     rows = [[N, v["band"][0], 1e3 * v["dense"][1], 1e3 * v["band"][1],
@@ -69,8 +60,8 @@ def failure_study(lib: Path) -> str:
         for solver, order in ((BDF, 5), (ADAMS, 5)):
             log = WORK / f"steps_{wf}_{solver}.txt"
             params = {"model": 1, "waveform": wf, "solver": solver, "max_order": order}
-            run_core_lib(lib, TRACE_SCRIPT.format(params=params, T=1.0, rtol=1e-6),
-                         PAM_STEP_TRACE=str(log))
+            run_python(TRACE_SCRIPT.format(params=params, T=1.0, rtol=1e-6), core_lib=lib,
+                       PAM_STEP_TRACE=str(log))
             rows.append(classify(np.loadtxt(log), wf, solver, order))
     return md_table(["waveform", "method", "steps", "failed tests",
                      "after a restart (<= 3 steps)",
@@ -112,7 +103,7 @@ def classify(d: np.ndarray, wf: int, solver: int, order: int) -> list[object]:
     def share(mask: np.ndarray) -> str:
         k = int(nef[fail & mask].sum())
         return f"{k} ({100 * k / max(tot, 1):.0f} %)"
-    return [("square", "sine")[wf - 1], f"{('BDF', 'Adams')[solver - 1]} q<={order}",
+    return [WAVES[wf], f"{METHOD[solver]} q<={order}",
             len(t), tot, share(after_restart), share(s_rev), share(one_rev), share(vz),
             share(v0z), share(other)]
 
@@ -133,11 +124,9 @@ for dp in (25.0, 50.0, 100.0, 200.0, 500.0, 1000.0):
 def regularisation() -> str:
     rows = []
     for wf in (1, 2):
-        out = sh([sys.executable, "-c", REG_SCRIPT.format(wf=wf)],
-                 env=dict(os.environ, PYTHONPATH=str(ROOT / "python")))
-        for line in out.splitlines():
+        for line in run_python(REG_SCRIPT.format(wf=wf)).splitlines():
             dp, diff, steps, etf = line.split()
-            rows.append([("square", "sine")[wf - 1], float(dp), float(diff),
+            rows.append([WAVES[wf], float(dp), float(diff),
                          f"{100 * float(diff) / P_SUPPLY:.3f} %", int(steps) * 2,
                          int(etf) * 2])
     return md_table(["waveform", "dp_reg Pa", "max |p2 - p2(dp_reg=100)| Pa (rtol 1e-10)",
