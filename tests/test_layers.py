@@ -1,9 +1,11 @@
 """The package map of pam/__init__.py, as the imports have it: every module of every
 subpackage imports its own subpackage freely and, of the others, only those its
 subpackage's docstring says it may import (all before it in the map), through their
-public interface; scripts/ and bench/ use the public interfaces too."""
+public interface; scripts/ and bench/ use the public interfaces too, and bench/ is one
+package without circles."""
 
 import ast
+import graphlib
 import importlib
 import re
 from pathlib import Path
@@ -122,3 +124,41 @@ def test_modules_import_only_the_layers_above_them():
         for path in sorted((REPO / folder).glob("*.py")):
             found += violations(path, None, set(PACKAGES))
     assert not found, "\n".join(found)
+
+
+def bench_imports() -> dict[str, set[str]]:
+    """Each module of the bench package and the modules of the package it imports."""
+    folder = REPO / "bench"
+    modules = {p.stem for p in folder.glob("*.py")}
+    graph: dict[str, set[str]] = {}
+    for path in sorted(folder.glob("*.py")):
+        found: set[str] = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                parts = node.module.split(".")
+                if parts[0] == "bench":
+                    found |= {parts[1]} if len(parts) > 1 else {a.name for a in node.names}
+            elif isinstance(node, ast.ImportFrom):  # relative: from . import x, from .x import
+                found |= {node.module.split(".")[0]} if node.module else {
+                    a.name for a in node.names}
+            elif isinstance(node, ast.Import):
+                found |= {a.name.split(".")[1] for a in node.names
+                          if a.name.startswith("bench.")}
+        assert found <= modules, f"bench/{path.name} imports {found - modules}"
+        graph[path.stem] = found - {path.stem}
+    return graph
+
+
+def test_bench_is_one_package_without_circles():
+    graph = bench_imports()
+    assert {"__init__", "__main__"} <= graph.keys()
+    order = list(graphlib.TopologicalSorter(graph).static_order())  # CycleError on a circle
+    assert set(order) == graph.keys()
+    # the shared modules, as bench/__init__.py lists them, import only those before them
+    doc = ast.get_docstring(ast.parse((REPO / "bench" / "__init__.py").read_text()))
+    shared = re.findall(r"^- (\w+): ", doc, flags=re.MULTILINE)
+    assert shared and set(shared) <= graph.keys(), shared
+    for i, name in enumerate(shared):
+        assert graph[name] <= set(shared[:i]), f"bench.{name} imports {graph[name]}"
+    for path in (REPO / "bench").glob("*.py"):
+        assert "sys.path" not in path.read_text(), f"bench/{path.name} edits sys.path"
