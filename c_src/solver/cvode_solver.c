@@ -281,7 +281,7 @@ int cvode_solver_restore(cvode_solver *s, double t, const double *y)
 }
 
 #ifdef PAM_STEP_TRACE
-/* A diagnostic build only (bench/run.py makes one to locate error-test failures): every
+/* A diagnostic build only (the benchmark makes one to locate error-test failures): every
  * internal step goes to the file named by $PAM_STEP_TRACE as "t h order
  * new_error_test_failures first_step_after_restart state...", physical units. The
  * process-wide file is acceptable there, never in the FMU. */
