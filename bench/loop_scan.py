@@ -17,11 +17,10 @@ missed, cProfile says where a converged-lines chain spends its time.
 from __future__ import annotations
 
 import argparse
-import time
 from collections.abc import Callable, Sequence
 
-from bench.report import machine_summary
-from bench.timing import cpu_seconds, profiled, worker_pool
+from bench.report import machine_summary, md_table
+from bench.timing import cpu_seconds, profiled, timed, worker_pool
 from pam.engine import Executor
 from pam.loop import (
     FLOOR,
@@ -89,31 +88,28 @@ def _agreement(per: object, sim: object) -> str:
 def section(points: int, container_points: int) -> tuple[list[str], float]:
     """The section's lines and the periodic scan's seconds on 2 cores."""
     values = frequencies(5.0, 200.0, points, STEP)
-    lines, rows = [f"{len(values)} frequencies 5-200 Hz (geometric, snapped to whole "
-                   f"steps of {STEP:g} s) x {len(LINES) * len(MODELS)} configurations; "
-                   "then the paper's algorithm at each Model 1 loop's duty", "",
-                   "| regime | loop runs, CPU / 2 | whole scan, 2 workers, wall |",
-                   "|---|---|---|"], {}
+    rows, loops, scans = [], {}, {}
     for regime, runner in (("periodic", "periodic"), ("simulate", "core")):
-        task, items = _loop_runs(values, runner)
-        loops = _cpu(task, items) / 2
-        began = time.perf_counter()
-        result = loop_scan({}, values, STOP_TIME, STEP, Executor(2, progress=False),
-                           regime=regime, runner="core")
-        rows[regime] = (loops, time.perf_counter() - began, result)
+        loops[regime] = _cpu(*_loop_runs(values, runner)) / 2
+        scans[regime] = timed(lambda r=regime: loop_scan(
+            {}, values, STOP_TIME, STEP, Executor(2, progress=False), regime=r,
+            runner="core"), 1)
         label = "periodic" if regime == "periodic" else "simulated, units in process"
-        lines.append(f"| {label} | {loops:.1f} s | {rows[regime][1]:.1f} s |")
+        rows.append([label, f"{loops[regime]:.1f} s", f"{scans[regime].median:.1f} s"])
     some = values[::max(1, len(values) // container_points)][:container_points]
-    task, items = _loop_runs(some, "container")
-    container = _cpu(task, items) / 2 * len(values) / len(some)
-    lines.append(f"| simulated, container FMU ({len(some)} frequencies, scaled) | "
-                 f"{container:.0f} s | - |")
-    lines += ["", _agreement(rows["periodic"][2], rows["simulate"][2])]
-    two_cores = rows["periodic"][1]
+    container = _cpu(*_loop_runs(some, "container")) / 2 * len(values) / len(some)
+    rows.append([f"simulated, container FMU ({len(some)} frequencies, scaled)",
+                 f"{container:.0f} s", "-"])
+    lines = [f"{len(values)} frequencies 5-200 Hz (geometric, snapped to whole steps of "
+             f"{STEP:g} s) x {len(LINES) * len(MODELS)} configurations; then the paper's "
+             "algorithm at each Model 1 loop's duty", "",
+             md_table(["regime", "loop runs, CPU / 2", "whole scan, 2 workers, wall"], rows),
+             "", _agreement(scans["periodic"].last, scans["simulate"].last)]
+    two_cores = scans["periodic"].median
     met = two_cores <= TARGET
     lines.append(f"target <= {TARGET:g} s on 2 cores for the whole scan: "
                  f"{'met' if met else 'MISSED'} ({two_cores:.1f} s wall on 2 workers; the "
-                 f"loop orbits alone {rows['periodic'][0]:.1f} s of CPU / 2)")
+                 f"loop orbits alone {loops['periodic']:.1f} s of CPU / 2)")
     if not met:
         lines += ["", "cProfile of the converged lines' Model 1 loop chains, serial "
                   "(tottime, top 10):", "", "```", _profile(values), "```"]

@@ -24,7 +24,7 @@ import numpy as np
 
 from bench.loop_scan import section as loop_section
 from bench.periodic_methods import method_table
-from bench.report import machine_summary
+from bench.report import machine_summary, md_table
 from bench.timing import Runs, cpu_seconds, profiled, timed, worker_pool
 from pam.engine import Executor
 from pam.regime import Chain, Job, Settings, chains, run_chain, run_job
@@ -92,13 +92,12 @@ def scan_section(title: str, base: dict[str, float], reps: int, target: float,
             1, progress=False)), reps) if serial_too else None
         warm, cpu = _warm_workers(*_tasks(base, regime), reps)
         rows[regime] = _Regime(serial, pooled, warm, *_count(pooled.last.points), cpu)
-    lines.append("| regime | serial, wall | 2 workers, end to end, wall | 2 warm workers, "
-                 "wall | CPU of the runs / 2 | period integrations | simulated s |")
-    lines.append("|---|---|---|---|---|---|---|")
-    for regime, r in rows.items():
-        alone = "not run" if r.serial is None else f"{r.serial.median:.2f} s"
-        lines.append(f"| {regime} | {alone} | {r.pooled.median:.2f} s | {r.warm.median:.2f} s "
-                     f"| {r.cpu / 2:.2f} s | {r.periods} | {r.seconds:.1f} |")
+    lines.append(md_table(
+        ["regime", "serial, wall", "2 workers, end to end, wall", "2 warm workers, wall",
+         "CPU of the runs / 2", "period integrations", "simulated s"],
+        [[regime, "not run" if r.serial is None else f"{r.serial.median:.2f} s",
+          f"{r.pooled.median:.2f} s", f"{r.warm.median:.2f} s", f"{r.cpu / 2:.2f} s",
+          r.periods, f"{r.seconds:.1f}"] for regime, r in rows.items()]))
     sim, per = rows["simulate"].pooled.last, rows["periodic"].pooled.last
     a = np.array([[p.a.amplitude, p.b.amplitude] for p in per.points])
     b = np.array([[p.a.amplitude, p.b.amplitude] for p in sim.points])

@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from bench.report import md_table
 from pam.orbits import Options
 from pam.regime import Chain, Settings, timed_chain
 
@@ -40,15 +41,16 @@ def method_table() -> list[str]:
              "orbit (the scans' continuation); period integrations and wall time per "
              "point after the first, and the first (cold: a 3-period warm-up from rest) "
              "point's periods. The largest multiplier shows that the methods found the "
-             "same orbit.", "",
-             "| layout (reduced state) | stretch | method | periods / point | ms / point "
-             "| cold point, periods | largest multiplier |", "|---|---|---|---|---|---|---|"]
+             "same orbit.", ""]
+    rows: list[list[object]] = []
     for name, (base, size) in LAYOUTS.items():
         for where, values in STRETCHES.items():
             for method in METHODS:
                 if method == "dense" and size > 66 and where == "40 Hz":
                     continue  # 130 columns a point at 12 ms a period: shown at 150 Hz
                 periods, ms, cold, mu = _chain(base, values, method)
-                lines.append(f"| {name} ({size}) | {where} | {method} | {periods:.1f} | "
-                             f"{ms:.1f} | {cold} | {mu:.3f} |")
-    return lines + [""]
+                rows.append([f"{name} ({size})", where, method, f"{periods:.1f}", f"{ms:.1f}",
+                             cold, f"{mu:.3f}"])
+    return lines + [md_table(["layout (reduced state)", "stretch", "method",
+                              "periods / point", "ms / point", "cold point, periods",
+                              "largest multiplier"], rows), ""]
