@@ -1,7 +1,7 @@
 """The closed-loop scan of 100 frequencies (`pam loop-scan --points 100`), both regimes
 side by side in one run:
 
-    nice .venv/bin/python bench/loop_scan.py [--points 100] [--container-points 8]
+    nice .venv/bin/python -m bench.loop_scan [--points 100] [--container-points 8]
 
 - periodic: the loops' orbits by shooting (pam.loop.periodic, the units in process) and
   the paper's algorithm by shooting;
@@ -17,21 +17,12 @@ missed, cProfile says where a converged-lines chain spends its time.
 from __future__ import annotations
 
 import argparse
-import concurrent.futures as cf
-import multiprocessing
-import sys
-import time
 from collections.abc import Callable, Sequence
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "python"))
-sys.path.insert(0, str(ROOT / "bench"))
-
-from periodic import cpu_task, machine, profiled  # noqa: E402
-
-from pam.engine import Executor  # noqa: E402
-from pam.loop import (  # noqa: E402
+from bench.report import machine_summary, md_table
+from bench.timing import cpu_seconds, profiled, timed, worker_pool
+from pam.engine import Executor
+from pam.loop import (
     FLOOR,
     LINES,
     MODELS,
@@ -42,17 +33,17 @@ from pam.loop import (  # noqa: E402
     run_point,
     scan_tasks,
 )
-from pam.loop import periodic as loop_periodic  # noqa: E402
-from pam.regime import CHAIN_POINTS  # noqa: E402
+from pam.loop import periodic as loop_periodic
+from pam.regime import CHAIN_POINTS
 
 TARGET = 30.0  # s on 2 cores
 
 
 def _cpu(task: Callable, items: Sequence) -> float:
     """CPU seconds of the tasks in 2 warm workers."""
-    with cf.ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("forkserver")) as pool:
-        list(pool.map(cpu_task, [(task, items[0])] * 2))  # imports, first runs
-        return sum(c for _, c in pool.map(cpu_task, [(task, x) for x in items]))
+    with worker_pool() as pool:
+        cpu_seconds(pool, task, [items[0]] * 2)  # imports, first runs
+        return cpu_seconds(pool, task, items)
 
 
 def _loop_runs(values: list[float], runner: str) -> tuple[Callable, list]:
@@ -97,31 +88,28 @@ def _agreement(per: object, sim: object) -> str:
 def section(points: int, container_points: int) -> tuple[list[str], float]:
     """The section's lines and the periodic scan's seconds on 2 cores."""
     values = frequencies(5.0, 200.0, points, STEP)
-    lines, rows = [f"{len(values)} frequencies 5-200 Hz (geometric, snapped to whole "
-                   f"steps of {STEP:g} s) x {len(LINES) * len(MODELS)} configurations; "
-                   "then the paper's algorithm at each Model 1 loop's duty", "",
-                   "| regime | loop runs, CPU / 2 | whole scan, 2 workers, wall |",
-                   "|---|---|---|"], {}
+    rows, loops, scans = [], {}, {}
     for regime, runner in (("periodic", "periodic"), ("simulate", "core")):
-        task, items = _loop_runs(values, runner)
-        loops = _cpu(task, items) / 2
-        began = time.perf_counter()
-        result = loop_scan({}, values, STOP_TIME, STEP, Executor(2, progress=False),
-                           regime=regime, runner="core")
-        rows[regime] = (loops, time.perf_counter() - began, result)
+        loops[regime] = _cpu(*_loop_runs(values, runner)) / 2
+        scans[regime] = timed(lambda r=regime: loop_scan(
+            {}, values, STOP_TIME, STEP, Executor(2, progress=False), regime=r,
+            runner="core"), 1)
         label = "periodic" if regime == "periodic" else "simulated, units in process"
-        lines.append(f"| {label} | {loops:.1f} s | {rows[regime][1]:.1f} s |")
+        rows.append([label, f"{loops[regime]:.1f} s", f"{scans[regime].median:.1f} s"])
     some = values[::max(1, len(values) // container_points)][:container_points]
-    task, items = _loop_runs(some, "container")
-    container = _cpu(task, items) / 2 * len(values) / len(some)
-    lines.append(f"| simulated, container FMU ({len(some)} frequencies, scaled) | "
-                 f"{container:.0f} s | - |")
-    lines += ["", _agreement(rows["periodic"][2], rows["simulate"][2])]
-    two_cores = rows["periodic"][1]
+    container = _cpu(*_loop_runs(some, "container")) / 2 * len(values) / len(some)
+    rows.append([f"simulated, container FMU ({len(some)} frequencies, scaled)",
+                 f"{container:.0f} s", "-"])
+    lines = [f"{len(values)} frequencies 5-200 Hz (geometric, snapped to whole steps of "
+             f"{STEP:g} s) x {len(LINES) * len(MODELS)} configurations; then the paper's "
+             "algorithm at each Model 1 loop's duty", "",
+             md_table(["regime", "loop runs, CPU / 2", "whole scan, 2 workers, wall"], rows),
+             "", _agreement(scans["periodic"].last, scans["simulate"].last)]
+    two_cores = scans["periodic"].median
     met = two_cores <= TARGET
     lines.append(f"target <= {TARGET:g} s on 2 cores for the whole scan: "
                  f"{'met' if met else 'MISSED'} ({two_cores:.1f} s wall on 2 workers; the "
-                 f"loop orbits alone {rows['periodic'][0]:.1f} s of CPU / 2)")
+                 f"loop orbits alone {loops['periodic']:.1f} s of CPU / 2)")
     if not met:
         lines += ["", "cProfile of the converged lines' Model 1 loop chains, serial "
                   "(tottime, top 10):", "", "```", _profile(values), "```"]
@@ -129,14 +117,15 @@ def section(points: int, container_points: int) -> tuple[list[str], float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m bench.loop_scan",
+                                     description=__doc__.split("\n\n")[0])
     parser.add_argument("--points", type=int, default=100)
     parser.add_argument("--container-points", type=int, default=8)
     args = parser.parse_args()
-    print(f"# bench/loop_scan.py\n\n{machine()}\n")
+    print(f"# python -m bench.loop_scan\n\n{machine_summary()}\n")
     lines, _ = section(args.points, args.container_points)
     print("\n".join(lines))
-    print(f"\n{machine()}")
+    print(f"\n{machine_summary()}")
 
 
 if __name__ == "__main__":

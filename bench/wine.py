@@ -1,109 +1,24 @@
-"""The FMU driven by masters: fmpy, the C master of bench/c_master.c (against the bare
-core in the same process), its memory, and the win64 binary under wine against the
-linux64 one through the project's fmi_script."""
+"""The win64 binary under wine against the linux64 one: the same call scripts through
+the project's fmi_script on pam.so and, under wine, through fmi_script.exe on pam.dll,
+net of start-up and of printing; and what pow and sqrt cost with each compiler."""
 
 from __future__ import annotations
 
 import os
-import statistics
 import subprocess
-import time
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
-from core_study import WAVES, core_point, scipy_point
-from toolkit import BUILD, WORK, References, Target, err, have, md_table, sh, timed
 
-from pam.engine import fmu
+from bench.builds import BUILD, WORK, have, sh
+from bench.report import md_table
+from bench.timing import side_by_side
 
-FMU_GOAL = 200.0
-ADAMS_N1 = {"solver": 2, "max_order": 5, "rtol": 1e-6}
-ADAMS_N32 = {"solver": 2, "max_order": 4, "rtol": 7e-5}
 VR_P2, VR_MODEL, VR_WAVEFORM, VR_N_L, VR_N_0 = 10, 100, 101, 104, 105
 IO_CASE = "I/O: 60 000 fmi2GetReal calls, one printed line each"
 
 
-def c_master_run(master: Path, guid: str, model: int, wf: int, N: int, T: float, step: float,
-                 reps: int, **solver: float) -> tuple[dict[str, str], np.ndarray]:
-    trace = WORK / "trace.txt"
-    line = sh([str(master), "both", f"fmu={BUILD / 'pam.so'}", f"core={BUILD / 'libpamcore.so'}",
-               f"guid={guid}", f"model={model}", f"waveform={wf}", f"N={N}", f"T={T}",
-               f"step={step}", f"reps={reps}", f"trace={trace}"] +
-              [f"{k}={v}" for k, v in solver.items()])
-    return dict(item.split("=") for item in line.split()[1:]), np.loadtxt(trace)
-
-
-def engine_table(refs: References, reps: int, master: Path, guid: str) -> tuple[str, Target]:
-    """Every engine on Model 1/2, square/sine, N = 1/32, at the FMU's defaults."""
-    rows: list[list[object]] = []
-    default_rt = default_cpu = adams_rt = float("nan")
-    for N in (1, 32):
-        T = 1.0 if N == 1 else 0.5
-        for model in (1, 2):
-            for wf in WAVES:
-                params = {"model": model, "waveform": wf}
-                if N > 1:
-                    params |= {"N_L": N} | ({"N_0": N} if model == 1 else {})
-                ref = refs.get(params, T)
-                case = f"M{model} {WAVES[wf]} N={N}"
-                c = core_point(params, T, 1e-6, refs, reps)
-                rows.append([case, "core (cffi)", c["ms_per_s"], c["rt"], c["err"],
-                             c["steps"], c["rhs"], c["etf"]])
-                if N == 1:
-                    s = scipy_point(params, T, 1e-6, refs, max(1, reps // 3))
-                    rows.append([case, "scipy LSODA rtol 1e-6", s["ms_per_s"], s["rt"],
-                                 s["err"]])
-                dt, res = timed(lambda p=params, T=T: fmu.simulate(
-                    p, stop_time=T, step=1e-3, outputs=("p2",)), max(1, reps // 3))
-                rows.append([case, "FMU via fmpy, 1 ms", 1e3 * dt / T, T / dt,
-                             err(res["p2"], ref)])
-                for step in (1e-3, 1e-4):
-                    # a run of N = 1 is milliseconds: more of them steady the median
-                    kv, p2 = c_master_run(master, guid, model, wf, N, T, step,
-                                          3 * reps if N == 1 else reps)
-                    e = err(p2[::10], ref) if step == 1e-4 else err(p2, ref)
-                    fm, cm = float(kv["fmu_median_s"]), float(kv["core_median_s"])
-                    rows.append([case, f"FMU via C master, {step * 1e3:g} ms", 1e3 * fm / T,
-                                 T / fm, e, "", "", "",
-                                 f"{fm / cm:.2f} (core {1e3 * cm / T:.3g} ms/s)"])
-                    if (N, model, wf, step) == (1, 1, 1, 1e-3):
-                        default_rt, default_cpu = T / fm, T / float(kv["fmu_cpu_median_s"])
-                if model == 1:
-                    # the settings the studies below recommend, through the same master
-                    alt = ADAMS_N1 if N == 1 else ADAMS_N32
-                    kv, p2 = c_master_run(master, guid, model, wf, N, T, 1e-3,
-                                          3 * reps if N == 1 else reps, **alt)
-                    fm, cm = float(kv["fmu_median_s"]), float(kv["core_median_s"])
-                    rows.append([case, f"FMU via C master, 1 ms, Adams q<={alt['max_order']} "
-                                 f"rtol {alt['rtol']:.0e}", 1e3 * fm / T, T / fm, err(p2, ref),
-                                 "", "", "", f"{fm / cm:.2f} (core {1e3 * cm / T:.3g} ms/s)"])
-                    if (N, wf) == (1, 1):
-                        adams_rt = T / fm
-    for r in rows:
-        r += [""] * (9 - len(r))
-    text = md_table(["case", "engine", "ms per sim s", "x real time", "max err Pa",
-                     "steps/s", "rhs/s", "etf/s", "FMU / bare core (same process)"], rows)
-    return text, Target("FMU default (Model 1, square, N = 1, BDF, rtol 1e-6), C master, 1 ms",
-                        FMU_GOAL, default_rt, "x real time",
-                        detail=f"{default_cpu:.3g}x in CPU time; {adams_rt:.3g}x with solver = 2 "
-                        "(Adams), same master and rtol")
-
-
-def memory(master: Path, guid: str) -> str:
-    rows = []
-    for N, T in ((1, 1.0), (32, 0.5)):
-        line = sh([str(master), "mem", f"fmu={BUILD / 'pam.so'}", f"guid={guid}", f"N={N}",
-                   f"T={T}"])
-        kv = {k: int(v) for k, v in (item.split("=") for item in line.split()[1:])}
-        rows.append([f"Model 1, N = {N}", kv["hwm_after_kb"] - kv["hwm_before_kb"],
-                     kv["rss_after_kb"] - kv["rss_before_kb"],
-                     (kv["heap_after_b"] - kv["heap_before_b"]) / 1024])
-    return md_table(["one FMU instance", "peak RSS (VmHWM) growth kB",
-                     "RSS growth kB", "heap in use kB (mallinfo2)"], rows)
-
-
-# ------------------------------------------------------------------ win64 under wine
 def fmi_script(config: dict[int, int], T: float) -> str:
     """fmi_script's call language: the configuration, initialisation, T / 1 ms steps."""
     lines = ["instantiate"] + [f"integer {vr} {v}" for vr, v in config.items()]
@@ -131,13 +46,10 @@ def wine_comparison(guid: str, reps: int) -> tuple[str, str]:
              "Model 1, sine, N = 32, 2 s": ({VR_MODEL: 1, VR_WAVEFORM: 2, VR_N_L: 32,
                                              VR_N_0: 32}, 2.0)}
 
-    def run(platform: str, script: str) -> tuple[float, str]:
+    def run(platform: str, script: str) -> str:
         cmd = ["wine", exe.name, dll.name] if platform == "win64" else [str(native),
                                                                        str(BUILD / "pam.so")]
-        t0 = time.perf_counter()
-        done = subprocess.run(cmd + [guid], input=script, capture_output=True, text=True,
-                              check=True, env=env, cwd=exe.parent, timeout=300)
-        return time.perf_counter() - t0, done.stdout
+        return sh(cmd + [guid], input=script, env=env, cwd=exe.parent, timeout=300)
 
     # a persistent wineserver, as a Windows host keeps its services: without it every
     # process would pay the server's start (seconds), not what a simulation costs
@@ -155,20 +67,15 @@ def wine_comparison(guid: str, reps: int) -> tuple[str, str]:
         subprocess.run(["wineserver", "-k"], env=env, check=False)
 
 
-def wine_runs(run: Callable[[str, str], tuple[float, str]],
+def wine_runs(run: Callable[[str, str], str],
               cases: dict[str, tuple[dict[int, int], float]], reps: int) -> tuple[str, str]:
     """Median times, alternating the platforms so that both see the same load; each net
     of its start-up and then also of its printing (the I/O row, per printed line)."""
     plats = ("linux64", "win64")
 
     def median_run(script: str) -> tuple[dict[str, float], dict[str, str]]:
-        times: dict[str, list[float]] = {p: [] for p in plats}
-        out = {}
-        for _ in range(reps):
-            for p in plats:
-                dt, out[p] = run(p, script)
-                times[p].append(dt)
-        return {p: statistics.median(v) for p, v in times.items()}, out
+        runs = side_by_side({p: lambda p=p: run(p, script) for p in plats}, reps)
+        return {p: r.median for p, r in runs.items()}, {p: r.last for p, r in runs.items()}
 
     startup, _ = median_run(fmi_script({}, 1e-3))
     io_lines = 60000
@@ -231,8 +138,7 @@ def libm_costs(env: dict[str, str]) -> str:
         subprocess.run(["x86_64-w64-mingw32-gcc", "-O3", "-static", str(src), "-o", str(win)],
                        check=True)
         a = sh([str(native)]).split()
-        b = subprocess.run(["wine", str(win)], check=True, capture_output=True, text=True,
-                           env=env, timeout=120).stdout.split()
+        b = sh(["wine", str(win)], env=env, timeout=120).split()
     except (OSError, subprocess.CalledProcessError) as e:
         return f"libm probe not run: {e}"
     return (f"Per call (10^7 calls, gcc/glibc against mingw-w64 under wine): pow {a[0]} ns "
