@@ -35,6 +35,8 @@ fi
 
 bash scripts/sundials.sh linux64
 bash scripts/sundials.sh win64
+# CVODES for the benchmark's forward sensitivities (bench/sensitivities.c) only
+bash scripts/sundials.sh cvodes
 
 if [ ! -x .venv/bin/python ]; then
   echo "== Python: creating .venv"

@@ -3,9 +3,13 @@
 # machine's apt configuration, checked against deps/SHA256SUMS, unpacked with Debian's
 # patches applied, and built as CVODE alone (static, PIC, double, 64-bit indices,
 # optimised for the generic target: the FMU has to run on other machines too).
+# CVODES, the same integrator with forward sensitivities, gets a prefix of its own for
+# the benchmark's comparison with the fit's finite differences (bench/sensitivities.c):
+# no FMU and no library of the project links it.
 #
 #   scripts/sundials.sh source            unpack into build/deps/sundials-src
 #   scripts/sundials.sh linux64|win64     build and install into build/deps/sundials-PLATFORM
+#   scripts/sundials.sh cvodes            CVODES for linux64 into build/deps/sundials-cvodes-linux64
 #
 # Why not libsundials-dev: Debian compiles it at -O0 (its rules pass
 # -DCMAKE_C_FLAGS=-fcommon, which replaces the -O2 of dpkg-buildflags), about 3x slower,
@@ -47,23 +51,29 @@ logged() {
   "$@" >>"$log" 2>&1 || { tail -n 40 "$log" >&2; echo "failed: $*, see $log" >&2; exit 1; }
 }
 
+# build_platform PLATFORM [cvodes]: CVODE, or CVODES, for PLATFORM into its prefix.
 build_platform() {
-  local platform=$1 prefix=$DEPS/sundials-$1 toolchain=()
+  local platform=$1 module=${2:-cvode} toolchain=()
+  local tag=$platform
+  [ "$module" = cvodes ] && tag=cvodes-$platform
+  local prefix=$DEPS/sundials-$tag
   [ -f "$prefix/.built-$VERSION" ] && return
   case $platform in
     linux64) ;;
     win64) toolchain=(-DCMAKE_TOOLCHAIN_FILE="$REPO/cmake/mingw-w64-x86_64.cmake") ;;
-    *) echo "usage: scripts/sundials.sh source|linux64|win64" >&2; exit 2 ;;
+    *) echo "usage: scripts/sundials.sh source|linux64|win64|cvodes" >&2; exit 2 ;;
   esac
+  local cvode=ON cvodes=OFF
+  [ "$module" = cvodes ] && cvode=OFF cvodes=ON
   fetch_source
-  echo "== SUNDIALS: building CVODE for $platform into $prefix"
-  local build=$DEPS/sundials-build-$platform
+  echo "== SUNDIALS: building ${module^^} for $platform into $prefix"
+  local build=$DEPS/sundials-build-$tag
   rm -rf "$build" "$prefix"
-  log=$DEPS/sundials-$platform.log
+  log=$DEPS/sundials-$tag.log
   : >"$log"
   logged cmake -S "$SRC" -B "$build" "${toolchain[@]}" -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_INSTALL_PREFIX="$prefix" -DCMAKE_INSTALL_LIBDIR=lib \
-    -DBUILD_CVODE=ON -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF \
+    -DBUILD_CVODE=$cvode -DBUILD_ARKODE=OFF -DBUILD_CVODES=$cvodes -DBUILD_IDA=OFF \
     -DBUILD_IDAS=OFF -DBUILD_KINSOL=OFF -DBUILD_SHARED_LIBS=OFF -DBUILD_STATIC_LIBS=ON \
     -DCMAKE_POSITION_INDEPENDENT_CODE=ON -DSUNDIALS_PRECISION=double \
     -DSUNDIALS_INDEX_SIZE=64 -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF \
@@ -77,5 +87,6 @@ build_platform() {
 
 case ${1:-} in
   source) fetch_source ;;
+  cvodes) build_platform linux64 cvodes ;;
   *) build_platform "${1:-}" ;;
 esac
