@@ -216,6 +216,19 @@ if(NOT PAM_FMU_ONLY)
   set_tests_properties(muscle_jacobian PROPERTIES PASS_REGULAR_EXPRESSION "all checks passed"
                        FAIL_REGULAR_EXPRESSION "FAIL")
   add_subdirectory(tests/c)
+  # CVODES, for the benchmark's forward sensitivities only (bench/CMakeLists.txt): built
+  # by scripts/sundials.sh cvodes into a prefix of its own; without it, no such program
+  set(_cvodes_default "$ENV{SUNDIALS_CVODES_ROOT}")
+  if(NOT _cvodes_default)
+    set(_cvodes_default "${CMAKE_SOURCE_DIR}/build/deps/sundials-cvodes-${PAM_FMI_PLATFORM}")
+  endif()
+  set(SUNDIALS_CVODES_ROOT "${_cvodes_default}" CACHE PATH
+      "CVODES prefix (include/cvodes, lib/libsundials_cvodes.a) of the benchmark's sensitivities")
+  set(SUNDIALS_CVODES_ARCHIVE "${SUNDIALS_CVODES_ROOT}/lib/libsundials_cvodes.a")
+  if(EXISTS "${SUNDIALS_CVODES_ARCHIVE}" AND EXISTS "${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt"
+     AND NOT PAM_FUZZ)
+    add_subdirectory(bench)
+  endif()
   if(PAM_FUZZ)
     add_subdirectory(fuzz)
   endif()
