@@ -3,9 +3,9 @@
  * rounds, timed with clock_gettime, the methods taking turns within a round.
  *
  *   pam_sensitivities key=value...
- *   keys: method=core|plain|simultaneous|staggered, repeated: the order within a round
- *           (core: libpamcore's run; plain: CVODES without sensitivities; the others its
- *           corrector of the sensitivities)
+ *   keys: method=core|plain|simultaneous|staggered|unchecked, repeated: the order within
+ *           a round (core: libpamcore's run; plain: CVODES without sensitivities; the
+ *           others its corrector of the sensitivities, sensitivity_run.h)
  *         rounds=K rtol=R T=END rate=HZ (outputs at k/HZ, k = 0 .. END*HZ)
  *         p.NAME=VALUE (any variable of the core's table)
  *         free.NAME=VALUE (the same, and p2's sensitivity to it is wanted)
@@ -25,8 +25,13 @@
 #include "pam_api.h"
 #include "sensitivity_run.h"
 
-enum { CORE, PLAIN, SIMULTANEOUS, STAGGERED, NMETHODS, MAX_CHANGES = 16, MAX_METHODS = 8 };
-static const char *const METHOD_NAMES[NMETHODS] = {"core", "plain", "simultaneous", "staggered"};
+enum { CORE, PLAIN, SIMULTANEOUS, STAGGERED, UNCHECKED, NMETHODS };
+enum { MAX_CHANGES = 16, MAX_METHODS = 8 };
+static const char *const METHOD_NAMES[NMETHODS] = {"core", "plain", "simultaneous", "staggered",
+                                                   "unchecked"};
+/* each CVODES method's corrector (sensitivity_run.h) */
+static const int CORRECTOR[NMETHODS] = {-1, SENS_NONE, SENS_SIMULTANEOUS, SENS_STAGGERED,
+                                        SENS_UNCHECKED};
 
 typedef struct {
     double t;
@@ -130,11 +135,8 @@ static run start(const job *j, int method)
     if (method == CORE) {
         r.core = pam_run_create(j->config, j->rtol, 0.0, msg, sizeof msg);
     } else {
-        const int ism = method == PLAIN          ? SENS_NONE
-                        : method == SIMULTANEOUS ? SENS_SIMULTANEOUS
-                                                 : SENS_STAGGERED;
-        r.sens = sens_run_create(j->config, j->free_rows, j->free_values, j->nfree, ism, j->rtol,
-                                 msg, sizeof msg);
+        r.sens = sens_run_create(j->config, j->free_rows, j->free_values, j->nfree,
+                                 CORRECTOR[method], j->rtol, msg, sizeof msg);
     }
     if (!r.core && !r.sens) die(METHOD_NAMES[method], msg);
     return r;

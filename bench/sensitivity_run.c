@@ -211,8 +211,9 @@ static int configure(sens_run *r, const pam_config *config, const double *value,
         return fail(msg, msg_len, "the CVODES set-up", flag);
     if (r->ism == SENS_NONE) return 0;
     r->cv_ism = r->ism == SENS_SIMULTANEOUS ? CV_SIMULTANEOUS : CV_STAGGERED;
+    const booleantype checked = r->ism != SENS_UNCHECKED;
     if ((flag = CVodeSensInit(r->cvode, r->nfree, r->cv_ism, sens_rhs, r->zs)) ||
-        (flag = CVodeSensEEtolerances(r->cvode)) || (flag = CVodeSetSensErrCon(r->cvode, SUNTRUE)))
+        (flag = CVodeSensEEtolerances(r->cvode)) || (flag = CVodeSetSensErrCon(r->cvode, checked)))
         return fail(msg, msg_len, "the sensitivities' set-up", flag);
     return 0;
 }

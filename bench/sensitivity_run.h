@@ -11,8 +11,10 @@
 #include "pam_config.h"
 
 /* How CVODES corrects the sensitivities: not at all (the state alone), with the state
- * in one Newton iteration, or after it. */
-enum { SENS_NONE, SENS_SIMULTANEOUS, SENS_STAGGERED };
+ * in one Newton iteration, or after it; each in CVODES's error test. SENS_UNCHECKED is
+ * the staggered corrector with the sensitivities left out of the error test: not a
+ * method to use, the measure of what that control costs. */
+enum { SENS_NONE, SENS_SIMULTANEOUS, SENS_STAGGERED, SENS_UNCHECKED };
 
 enum { SENS_MAX_FREE = 8 };
 
