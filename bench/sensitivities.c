@@ -117,6 +117,8 @@ static void parse(job *j, int argc, char **argv)
             if (!eq2 || j->nchanges == MAX_CHANGES) die(val, "not T:NAME=VALUE, or too many");
             *colon = *eq2 = '\0';
             const change c = {number(val), row_of(colon + 1), number(eq2 + 1)};
+            pam_var_info info;
+            if (pam_var_get(c.row, &info) || info.causality != 0) die(colon + 1, "not an input");
             if (j->nchanges && c.t <= j->changes[j->nchanges - 1].t)
                 die(val, "times must increase");
             j->changes[j->nchanges++] = c;

@@ -84,38 +84,35 @@ static int rhs(sunrealtype t, N_Vector z, N_Vector zdot, void *data)
     return flag;
 }
 
-typedef struct {
-    double *a;
-    int n;
-} dense;
-
-static void add_dense(void *ctx, int i, int j, double value)
+static void add_entry(void *ctx, int i, int j, double value)
 {
-    dense *d = ctx;
-    d->a[(size_t)i * d->n + j] += value;
+    sens_run *r = ctx;
+    r->jac[i * r->n + j] += value;
 }
 
-/* r->jz: the Jacobian at the physical state r->y in the scaled variables, row-major */
-static void scaled_jacobian(sens_run *r, double t)
+/* The Jacobian at the physical state r->y, row-major into r->jac. */
+static void physical_jacobian(sens_run *r, double t)
 {
-    const int n = r->n;
-    dense target = {r->jac, n};
-    memset(r->jac, 0, (size_t)n * n * sizeof *r->jac);
-    pam_model_jacobian(&r->inst[0].model, t, r->y, add_dense, &target);
-    for (int i = 0; i < n; ++i)
-        for (int j = 0; j < n; ++j)
-            r->jz[i * n + j] = r->jac[i * n + j] * r->nominal[j] / r->nominal[i];
+    memset(r->jac, 0, (size_t)r->n * r->n * sizeof *r->jac);
+    pam_model_jacobian(&r->inst[0].model, t, r->y, add_entry, r);
 }
 
+/* Its entry (i, j) in the scaled variables. */
+static double scaled(const sens_run *r, int i, int j)
+{
+    return r->jac[i * r->n + j] * r->nominal[j] / r->nominal[i];
+}
+
+/* the Newton matrix's Jacobian: r->jac is scratch, the sensitivities' r->jz is not touched */
 static int jacobian(sunrealtype t, N_Vector z, N_Vector fz, SUNMatrix J, void *data, N_Vector t1,
                     N_Vector t2, N_Vector t3)
 {
     sens_run *r = data;
     (void)fz, (void)t1, (void)t2, (void)t3;
     physical(r, N_VGetArrayPointer(z), r->y);
-    scaled_jacobian(r, t);
+    physical_jacobian(r, t);
     for (int i = 0; i < r->n; ++i)
-        for (int j = 0; j < r->n; ++j) SM_ELEMENT_D(J, i, j) = r->jz[i * r->n + j];
+        for (int j = 0; j < r->n; ++j) SM_ELEMENT_D(J, i, j) = scaled(r, i, j);
     return 0;
 }
 
@@ -125,8 +122,11 @@ static int linearise(sens_run *r, double t, const double *z)
 {
     const int n = r->n;
     if (r->cached && t == r->cache_t && !memcmp(z, r->cache_z, (size_t)n * sizeof *z)) return 0;
+    r->cached = 0;
     physical(r, z, r->y);
-    scaled_jacobian(r, t);
+    physical_jacobian(r, t);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) r->jz[i * n + j] = scaled(r, i, j);
     for (int i = 0; i < r->nfree; ++i) {
         if (pam_model_rhs(&r->inst[1 + 2 * i].model, t, r->y, r->fp) ||
             pam_model_rhs(&r->inst[2 + 2 * i].model, t, r->y, r->fm))
@@ -341,6 +341,7 @@ int sens_run_advance(sens_run *r, double t_end, char *msg, size_t msg_len)
     while (t_end - r->t > tol) {
         int changed, flag;
         if (enter_interval(r, r->t, &changed, msg, msg_len)) return -1;
+        r->cached = 0; /* a new interval may evaluate the same state under another law */
         if ((changed || r->restart_pending) && restart(r, msg, msg_len)) return -1;
         double stop = pam_model_next_event(&r->inst[0].model, r->t);
         if (stop > t_end - tol) stop = t_end;
@@ -366,6 +367,7 @@ int sens_run_set_input(sens_run *r, int index, double value, char *msg, size_t m
     const int is_duty = index == pam_var_find("duty");
     const pam_params *now = &r->inst[0].config.model;
     const double before = is_duty ? now->duty : now->p_supply;
+    r->cached = 0;
     for (int k = 0; k < 1 + 2 * r->nfree; ++k)
         if (pam_config_set(&r->inst[k].config, index, value, msg, msg_len)) return -1;
     if (before != value && pam_model_input_acts_now(&r->inst[0].model, is_duty))
