@@ -26,7 +26,10 @@ memory of one instance), wine (win64 under wine against linux64), instructions (
 the instructions go, from callgrind), physics_options (what each physics option costs),
 solver_studies (band against dense LU, the error-test failures, the regularisation
 width), commands (`pam scan` and `pam --help` in fresh processes), periodic_methods,
-periodic and loop_scan (the periodic regime against the simulated one). A section
-imports the shared modules and the pam package's public interfaces, periodic also
-periodic_methods and loop_scan; the entry (bench.__main__) imports the sections.
+periodic and loop_scan (the periodic regime against the simulated one), sensitivities
+(the fit's finite-difference Jacobian against CVODES's forward sensitivities, from the
+program of sensitivities.c), calibration (`pam fit` and the uncertainty scan, timed). A
+section imports the shared modules and the pam package's public interfaces, periodic also
+periodic_methods and loop_scan, calibration also sensitivities; the entry
+(bench.__main__) imports the sections.
 """

@@ -27,6 +27,7 @@ import shutil
 import sys
 from pathlib import Path
 
+from bench import calibration, sensitivities
 from bench.builds import ROOT, WORK, build_master, cmake_variant, stale_build
 from bench.commands import cli_startup, scan_timing
 from bench.core_runs import ADAMS, BDF, References
@@ -49,7 +50,8 @@ def main() -> None:
                          "with the report, keeping the notes above it")
     ap.add_argument("--skip", nargs="*", default=[],
                     help="sections to skip: solvers cases main memory segments options modes "
-                         "scan periodic wine profile band failures reg startup")
+                         "scan periodic wine profile band failures reg startup calibration "
+                         "sensitivities")
     args = ap.parse_args()
     stale = stale_build()
     if stale:
@@ -102,6 +104,13 @@ def main() -> None:
         sections += found_sections
         targets += [Target(name, goal, figure, "s", higher_is_better=False, detail=detail)
                     for name, goal, figure, detail in found]
+    if "calibration" not in skip:
+        found_sections, found = calibration.section(1 if args.quick else 3)
+        sections += found_sections
+        targets += found
+    if "sensitivities" not in skip:
+        sections.append(("The fit's Jacobian: finite differences against CVODES's forward "
+                         "sensitivities", sensitivities.section(2 if args.quick else 5)))
     if "wine" not in skip:
         text, ratios = wine_comparison(guid, 3 if args.quick else 5)
         notes.append(f"win64 under wine against linux64, net of start-up (no target, a "

@@ -15,6 +15,7 @@ uncertainty carried into the scans.
 May import pam.criteria, pam.model, pam.engine, pam.regime, pam.studies and pam.loop.
 """
 
+from pam.calibration.estimate import COLLINEAR
 from pam.calibration.figures import fit_figure, loop_scan_figure, scan_figure
 from pam.calibration.fit import DIFF_STEP, Fit, Settings, fit
 from pam.calibration.free import Free, FreeError, resolve
@@ -45,8 +46,9 @@ from pam.calibration.uncertainty import (
     summary,
 )
 
-__all__ = ["DIFF_STEP", "INPUTS", "MAX_RATE", "MIN_RATE", "NOISE", "OFFSET", "RTOL", "ClosedLoop",
-           "Fit", "FitRecord", "Free", "FreeError", "OpenLoop", "RecordError", "Rig",
+__all__ = ["COLLINEAR", "DIFF_STEP", "INPUTS", "MAX_RATE", "MIN_RATE", "NOISE", "OFFSET",
+           "RTOL", "ClosedLoop", "Fit", "FitRecord", "Free", "FreeError", "OpenLoop",
+           "RecordError", "Rig",
            "Settings", "Spread", "Trace", "TraceError", "changes", "check_length",
            "clean", "draw", "fit", "fit_figure", "load", "loop_fixed", "loop_names",
            "loop_scan_figure", "loop_spread", "make_trace", "measured", "pam_names",

@@ -22,8 +22,9 @@ from pam.loop import BINDINGS, STEP, Loop, LoopCore, unit_variable
 
 # CVODE's relative tolerance of a fit's runs: the Jacobian's central differences divide
 # the integrator's noise by the step, and at 1e-8 that noise is 1e-3 of a column (an
-# exactly confounded pair of columns, d and zeta, left 8e-4 apart); at 1e-10, 1e-5, for
-# 1.6 times the cost (measured: bench/calibration.py)
+# exactly confounded pair of columns, d and zeta, left 6e-4 apart, near the independence
+# test's 1e-3); at 1e-10, 1e-5. Each run costs more, but the cleaner Jacobian needs fewer
+# evaluations: the same wall time for a fit (python -m bench, its calibration section)
 RTOL = 1e-10
 Changes = tuple[tuple[float, dict[str, float]], ...]  # (model time, the inputs set then)
 
