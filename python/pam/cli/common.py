@@ -12,7 +12,7 @@ import math
 import os
 import shutil
 import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -42,18 +42,19 @@ def number(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
 
 
-def positive(text: str) -> float:
+def _finite_where(text: str, accepted: Callable[[float], bool], what: str) -> float:
     value = number(text)
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a positive number")
+    if not (math.isfinite(value) and accepted(value)):
+        raise argparse.ArgumentTypeError(f"{text!r} is not {what}")
     return value
+
+
+def positive(text: str) -> float:
+    return _finite_where(text, lambda v: v > 0, "a positive number")
 
 
 def non_negative(text: str) -> float:
-    value = number(text)
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number >= 0")
-    return value
+    return _finite_where(text, lambda v: v >= 0, "a number >= 0")
 
 
 def count(text: str) -> int:
@@ -64,10 +65,7 @@ def count(text: str) -> int:
 
 
 def finite(text: str) -> float:
-    value = number(text)
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
-    return value
+    return _finite_where(text, lambda v: True, "a finite number")
 
 
 # ---- option groups ------------------------------------------------------------------------
@@ -126,6 +124,16 @@ def add_sides(p: argparse.ArgumentParser) -> None:
         p.add_argument(f"--{side}", default=default, metavar="NAME=VALUE,...",
                        help=f"configuration {side.upper()}: overrides of the common --set "
                        f"values (default {default}), e.g. --b model=1,N_L=32,N_0=32")
+
+
+def add_comparison(p: argparse.ArgumentParser) -> None:
+    """What every comparison of two configurations over a grid takes: the parameters and
+    outputs, the regime's rule, the threshold, the workers and the two sides."""
+    add_io(p)
+    add_rule(p)
+    add_max_divergence(p)
+    add_executor(p)
+    add_sides(p)
 
 
 def add_uncertainty(p: argparse.ArgumentParser, samples: int) -> None:

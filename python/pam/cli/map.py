@@ -13,11 +13,7 @@ DESCRIPTION = ("The divergence over a grid of two parameters. " + common.REACHED
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    common.add_io(p)
-    common.add_rule(p)
-    common.add_max_divergence(p)
-    common.add_executor(p)
-    common.add_sides(p)
+    common.add_comparison(p)
     for axis, example in (("x", "n:5:200:20"), ("y", "L0:0.5:3:6")):
         p.add_argument(f"--{axis}", required=True, metavar="NAME:FROM:TO:POINTS[:log]",
                        help=f"the {axis} axis, e.g. {example}")

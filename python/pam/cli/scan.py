@@ -22,11 +22,7 @@ DESCRIPTION = ("Compare Model 1 with Model 2 at every point of a range of n (or 
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    common.add_io(p)
-    common.add_rule(p)
-    common.add_max_divergence(p)
-    common.add_executor(p)
-    common.add_sides(p)
+    common.add_comparison(p)
     p.add_argument("--param", default="n", metavar="NAME", help="scanned parameter (n)")
     p.add_argument("--from", dest="start", type=common.finite, help="first value (n: 5)")
     p.add_argument("--to", dest="stop", type=common.finite, help="last value (n: 200)")
