@@ -11,18 +11,24 @@ from pathlib import Path
 
 import numpy as np
 
-from pam.calibration import OFFSET
+from pam.calibration import COLLINEAR, NOISE, OFFSET, RTOL
 from pam.criteria import bands
+from pam.engine import params
 from tools.docs.calibration.settings import (
     COARSE,
     DOC,
+    DUTY,
     EXAMPLE,
+    EXAMPLE_DUTY,
     EXAMPLE_TRUTH,
     FREQUENCIES,
     OUT,
     RESULTS,
+    SAMPLES,
+    SHORT,
     TRAIN,
     TRUTH,
+    TRUTH_ORIFICES,
 )
 from tools.docs.figures import canvas
 from tools.docs.templating import environment
@@ -106,7 +112,10 @@ def model_form() -> dict:
 def page(results: dict) -> str:
     return TEMPLATES.get_template("page.md.j2").render(
         results=results, example=example(results), study=model_form(),
-        example_dir=f"figures/calibration/{EXAMPLE}")
+        example_dir=f"figures/calibration/{EXAMPLE}", defaults=params.defaults(),
+        noise=NOISE, offset=OFFSET, collinear=COLLINEAR, rtol=RTOL, samples=SAMPLES,
+        example_duty=EXAMPLE_DUTY, short=SHORT, orifices=TRUTH_ORIFICES,
+        duty=[value for _, value in DUTY], last=LAST)
 
 
 def draw(into: Path) -> list[Path]:

@@ -16,18 +16,23 @@ EXAMPLE = "calibration-example"  # the worked example's --out folders, under OUT
 EXAMPLE_TRUTH = {"zeta": 31.0, "d1": 0.0072}
 _TRUTH_SETS = [a for k, v in EXAMPLE_TRUTH.items() for a in ("--set", f"{k}={v:g}")]
 _FREE = ["--free", "zeta", "--free", "d1", "--free", "p2.offset"]
-_SCAN = ["scan", "--regime", "periodic", "--samples", "64", "--no-progress"]
+EXAMPLE_DUTY = (0.45, 0.65)  # the rig's duty, stepped after a second
+SAMPLES = 64  # parameter sets the example's scans draw
+SHORT = {"duration": 0.2, "noise": 2e4}  # s, Pa: the short, noisy log of the same rig
+_SCAN = ["scan", "--regime", "periodic", "--samples", str(SAMPLES), "--no-progress"]
 # by name, in the order they run; the page prints each as it is
 EXAMPLE_COMMANDS = {
-    "rig": ["rig", *_TRUTH_SETS, "--command", "duty=0:0.45,1:0.65", "--seed", "7",
+    "rig": ["rig", *_TRUTH_SETS, "--command",
+            f"duty=0:{EXAMPLE_DUTY[0]:g},1:{EXAMPLE_DUTY[1]:g}", "--seed", "7",
             "--out", f"{EXAMPLE}/rig"],
     "fit": ["fit", f"{EXAMPLE}/rig/rig.csv", *_FREE, "--out", f"{EXAMPLE}/fit"],
     "confounded": ["fit", f"{EXAMPLE}/rig/rig.csv", "--free", "zeta", "--free", "d", "--free",
                    "d1", "--free", "p2.offset", "--out", f"{EXAMPLE}/confounded"],
     "scan": [*_SCAN, "--uncertainty", f"{EXAMPLE}/fit/fit.json", "--out", f"{EXAMPLE}/scan"],
-    # the same rig logged for 0.3 s by a sensor five times noisier
-    "short_rig": ["rig", *_TRUTH_SETS, "--command", "duty=0:0.45", "--duration", "0.3",
-                  "--noise", "p2=5000", "--seed", "7", "--out", f"{EXAMPLE}/short-rig"],
+    # the same rig, logged briefly by a noisier sensor (SHORT)
+    "short_rig": ["rig", *_TRUTH_SETS, "--command", f"duty=0:{EXAMPLE_DUTY[0]:g}",
+                  "--duration", f"{SHORT['duration']:g}", "--noise", f"p2={SHORT['noise']:g}",
+                  "--seed", "7", "--out", f"{EXAMPLE}/short-rig"],
     "short_fit": ["fit", f"{EXAMPLE}/short-rig/rig.csv", *_FREE, "--out",
                   f"{EXAMPLE}/short-fit"],
     "short_scan": [*_SCAN, "--uncertainty", f"{EXAMPLE}/short-fit/fit.json", "--out",
@@ -38,9 +43,12 @@ EXAMPLE_COMMANDS = {
 # The truth: the fullest physics of docs/validation.md section 12's level (e) at the
 # Fig. 4b geometry, square valve, lines of 64 segments, its orifices a rig's own (the
 # supply's as the paper's d = 8 mm with zeta = 30, the inlet's d1 = 7 mm with zeta1 = 25)
+TRUTH_ORIFICES = {"d": 0.008, "zeta": 30.0, "d1": 0.007, "zeta1": 25.0}  # m, 1
 TRUTH = {"N_L": 64, "N_0": 64, "friction": 3, "capacitance": 3, "orifice_S": 2,
-         "orifice_1": 2, "C_S": iso_conductance(0.008, 30.0, 287.0),
-         "C_1": iso_conductance(0.007, 25.0, 287.0), "b_S": B_VALVE, "b_1": B_VALVE,
+         "orifice_1": 2,
+         "C_S": iso_conductance(TRUTH_ORIFICES["d"], TRUTH_ORIFICES["zeta"], 287.0),
+         "C_1": iso_conductance(TRUTH_ORIFICES["d1"], TRUTH_ORIFICES["zeta1"], 287.0),
+         "b_S": B_VALVE, "b_1": B_VALVE,
          "t_open": SWITCHING, "t_close": SWITCHING}
 TRUTH_RTOL = 1e-8  # the truth's traces: 1807 states, 3 to 10 min a trace at 1e-8
 TRAIN = 40.0  # Hz: the one PWM frequency the rig is run at
