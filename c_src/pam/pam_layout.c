@@ -10,6 +10,12 @@ const pam_layout *pam_layout_for(const pam_params *par)
     return par->model == PAM_MODEL_LUMPED ? &PAM_LAYOUT_MODEL2 : &PAM_LAYOUT_MODEL1;
 }
 
+int pam_layout_dense(const pam_params *par)
+{
+    (void)par;
+    return 0;
+}
+
 int pam_layout_physical(const double *y, int n, const int *positive, int npositive)
 {
     for (int i = 0; i < n; ++i)

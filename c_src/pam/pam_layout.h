@@ -79,6 +79,9 @@ double pam_supply_flow(pam_system s, const pam_drive *d, double p_in, double *d_
 double pam_inlet_flow(pam_system s, double p_end, double p_bladder, double *d_end,
                       double *d_bladder);
 
+/* The bandwidth of a layout whose Jacobian is dense: 0 for every parameter set. */
+int pam_layout_dense(const pam_params *par);
+
 /* Every component finite, and the listed ones (pressures, masses) positive. */
 int pam_layout_physical(const double *y, int n, const int *positive, int npositive);
 

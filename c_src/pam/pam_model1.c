@@ -9,12 +9,6 @@ enum { V, V0, P12, P22, P1, P2, ML, M, NSTATES };
 
 static const pam_pipe_index PIPE = {V, P12, P22, P1, ML};
 
-static int dense(const pam_params *par)
-{
-    (void)par;
-    return 0;
-}
-
 static int nstates(const pam_params *par)
 {
     (void)par;
@@ -87,18 +81,10 @@ static void outputs(pam_system s, const pam_drive *d, const double *y, double *o
 {
     const pam_params *p = s.par;
     out[PAM_OUT_P2] = d->p2_frozen ? p->p_init : y[P2]; /* the output is p2*, eq. 23 */
-    out[PAM_OUT_P12] = y[P12];
-    out[PAM_OUT_P22] = y[P22];
     out[PAM_OUT_P1] = y[P1];
-    out[PAM_OUT_V] = y[V];
     out[PAM_OUT_V0] = y[V0];
-    out[PAM_OUT_ML] = y[ML];
     out[PAM_OUT_M] = y[M];
-    double unused_a, unused_b;
-    out[PAM_OUT_GS] = pam_supply_flow(s, d, y[P12], &unused_a);
-    out[PAM_OUT_G1] = pam_inlet_flow(s, y[P22], y[P1], &unused_a, &unused_b);
-    /* no state counts the delivered mass here; conservation gives it */
-    out[PAM_OUT_MIN] = y[ML] + y[M] - (s.geo->mL_start + s.geo->m_start);
+    pam_pipeline_outputs(s, d, y, PIPE, y[M], out);
 }
 
 static void profile(pam_system s, const double *y, double *pipeline, double *bladder)
@@ -109,7 +95,7 @@ static void profile(pam_system s, const double *y, double *pipeline, double *bla
 }
 
 const pam_layout PAM_LAYOUT_MODEL1 = {"Model 1, one cell per line",
-                                      dense,
+                                      pam_layout_dense,
                                       1,
                                       nstates,
                                       initial_state,

@@ -9,12 +9,6 @@ enum { V, P12, P22, P, ML, M, NSTATES };
 
 static const pam_pipe_index PIPE = {V, P12, P22, P, ML};
 
-static int dense(const pam_params *par)
-{
-    (void)par;
-    return 0;
-}
-
 static int nstates(const pam_params *par)
 {
     (void)par;
@@ -65,17 +59,10 @@ static void jacobian(pam_system s, const pam_drive *d, const double *y, ode_jac_
 static void outputs(pam_system s, const pam_drive *d, const double *y, double *out)
 {
     out[PAM_OUT_P2] = y[P]; /* section 7: in Model 2 the output is p */
-    out[PAM_OUT_P12] = y[P12];
-    out[PAM_OUT_P22] = y[P22];
     out[PAM_OUT_P1] = y[P];
-    out[PAM_OUT_V] = y[V];
     out[PAM_OUT_V0] = 0.0;
-    out[PAM_OUT_ML] = y[ML];
     out[PAM_OUT_M] = y[M];
-    double unused_a, unused_b;
-    out[PAM_OUT_GS] = pam_supply_flow(s, d, y[P12], &unused_a);
-    out[PAM_OUT_G1] = pam_inlet_flow(s, y[P22], y[P], &unused_a, &unused_b);
-    out[PAM_OUT_MIN] = y[ML] + y[M] - (s.geo->mL_start + s.geo->m_start);
+    pam_pipeline_outputs(s, d, y, PIPE, y[M], out);
 }
 
 static void profile(pam_system s, const double *y, double *pipeline, double *bladder)
@@ -85,7 +72,7 @@ static void profile(pam_system s, const double *y, double *pipeline, double *bla
 }
 
 const pam_layout PAM_LAYOUT_MODEL2 = {"Model 2, one-cell pipeline and lumped bladder",
-                                      dense,
+                                      pam_layout_dense,
                                       1,
                                       nstates,
                                       initial_state,

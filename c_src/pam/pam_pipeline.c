@@ -71,3 +71,17 @@ void pam_pipeline_jacobian(pam_system s, const pam_drive *d, const double *y, pa
     add(ctx, x.mL, x.p22, -*G1_dp22);
     add(ctx, x.mL, x.inlet, -*G1_dinlet);
 }
+
+void pam_pipeline_outputs(pam_system s, const pam_drive *d, const double *y, pam_pipe_index x,
+                          double m, double *out)
+{
+    out[PAM_OUT_P12] = y[x.p12];
+    out[PAM_OUT_P22] = y[x.p22];
+    out[PAM_OUT_V] = y[x.v];
+    out[PAM_OUT_ML] = y[x.mL];
+    double unused_a, unused_b;
+    out[PAM_OUT_GS] = pam_supply_flow(s, d, y[x.p12], &unused_a);
+    out[PAM_OUT_G1] = pam_inlet_flow(s, y[x.p22], y[x.inlet], &unused_a, &unused_b);
+    /* no state of a one-cell layout counts the delivered mass; conservation gives it */
+    out[PAM_OUT_MIN] = y[x.mL] + m - (s.geo->mL_start + s.geo->m_start);
+}

@@ -32,4 +32,9 @@ double pam_pipeline_rhs(pam_system s, const pam_drive *d, const double *y, pam_p
 void pam_pipeline_jacobian(pam_system s, const pam_drive *d, const double *y, pam_pipe_index x,
                            ode_jac_add add, void *ctx, double *G1_dp22, double *G1_dinlet);
 
+/* The pipeline's outputs (p12, p22, v, mL), the flows through both orifices, and the
+ * mass delivered, for a bladder whose gas mass is m. */
+void pam_pipeline_outputs(pam_system s, const pam_drive *d, const double *y, pam_pipe_index x,
+                          double m, double *out);
+
 #endif
