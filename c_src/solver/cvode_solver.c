@@ -385,3 +385,11 @@ void cvode_solver_stats_get(const cvode_solver *s, cvode_solver_stats *stats)
     accumulate(stats, &now);
     stats->restarts = s->restarts;
 }
+
+void cvode_solver_describe(const cvode_solver *s, char *text, size_t len)
+{
+    cvode_solver_stats st;
+    cvode_solver_stats_get(s, &st);
+    snprintf(text, len, "%ld steps, %ld rhs evaluations, %ld error-test failures, %ld restarts",
+             st.steps, st.rhs_evals, st.err_test_fails, st.restarts);
+}

@@ -54,5 +54,8 @@ int cvode_solver_advance(cvode_solver *s, double t_end);
 double cvode_solver_time(const cvode_solver *s);
 const double *cvode_solver_state(const cvode_solver *s);
 void cvode_solver_stats_get(const cvode_solver *s, cvode_solver_stats *stats);
+/* The counters a log reports, as one line of text: steps, right-hand sides, error-test
+ * failures and restarts. */
+void cvode_solver_describe(const cvode_solver *s, char *text, size_t len);
 
 #endif

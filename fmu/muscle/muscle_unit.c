@@ -124,10 +124,7 @@ static int restore(void *unit, const double *state, char *msg, size_t msg_len)
 
 static void describe(const void *unit, char *text, size_t len)
 {
-    cvode_solver_stats st;
-    cvode_solver_stats_get(((const muscle_unit *)unit)->solver, &st);
-    snprintf(text, len, "%ld steps, %ld rhs evaluations, %ld error-test failures, %ld restarts",
-             st.steps, st.rhs_evals, st.err_test_fails, st.restarts);
+    cvode_solver_describe(((const muscle_unit *)unit)->solver, text, len);
 }
 
 const fmu_unit_class MUSCLE_UNIT = {MUSCLE_GUID,
