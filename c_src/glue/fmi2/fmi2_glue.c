@@ -80,12 +80,18 @@ fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean toleranceDefined, fm
                                       tolerance, startTime, stopTimeDefined, stopTime);
 }
 
-fmi2Status fmi2EnterInitializationMode(fmi2Component c)
+/* A call whose one effect, where its rule admits it, is the instance's next state. */
+static fmi2Status move_to(fmi2Component c, fmi2_function fn, unsigned state)
 {
     fmi2_instance *inst = (fmi2_instance *)c;
-    if (!fmi2_allowed(inst, FN_ENTER_INIT)) return fmi2Error;
-    inst->fmu.state = ST_INIT;
+    if (!fmi2_allowed(inst, fn)) return fmi2Error;
+    inst->fmu.state = state;
     return fmi2OK;
+}
+
+fmi2Status fmi2EnterInitializationMode(fmi2Component c)
+{
+    return move_to(c, FN_ENTER_INIT, ST_INIT);
 }
 
 fmi2Status fmi2ExitInitializationMode(fmi2Component c)
@@ -97,13 +103,7 @@ fmi2Status fmi2ExitInitializationMode(fmi2Component c)
     return fmi2OK;
 }
 
-fmi2Status fmi2Terminate(fmi2Component c)
-{
-    fmi2_instance *inst = (fmi2_instance *)c;
-    if (!fmi2_allowed(inst, FN_TERMINATE)) return fmi2Error;
-    inst->fmu.state = ST_TERMINATED;
-    return fmi2OK;
-}
+fmi2Status fmi2Terminate(fmi2Component c) { return move_to(c, FN_TERMINATE, ST_TERMINATED); }
 
 fmi2Status fmi2Reset(fmi2Component c)
 {

@@ -90,21 +90,25 @@ fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn, siz
                                              nCategories, categories);
 }
 
-fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance)
+/* A call whose one effect, where its rule admits it, is the instance's next state. */
+static fmi3Status move_to(fmi3Instance instance, const char *fn, fmi3_rule rule, unsigned state)
 {
     fmi3_instance *inst = instance;
-    if (!fmi3_allowed(inst, "fmi3EnterConfigurationMode", R3_ENTER_CONFIGURATION)) return fmi3Error;
-    inst->fmu.state = S3_CONFIGURATION;
+    if (!fmi3_allowed(inst, fn, rule)) return fmi3Error;
+    inst->fmu.state = state;
     return fmi3OK;
+}
+
+fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance)
+{
+    return move_to(instance, "fmi3EnterConfigurationMode", R3_ENTER_CONFIGURATION,
+                   S3_CONFIGURATION);
 }
 
 fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance)
 {
-    fmi3_instance *inst = instance;
-    if (!fmi3_allowed(inst, "fmi3ExitConfigurationMode", R3_EXIT_CONFIGURATION)) return fmi3Error;
     /* the arrays take their new lengths from the configuration whenever they are read */
-    inst->fmu.state = S3_INSTANTIATED;
-    return fmi3OK;
+    return move_to(instance, "fmi3ExitConfigurationMode", R3_EXIT_CONFIGURATION, S3_INSTANTIATED);
 }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance instance, fmi3Boolean toleranceDefined,
@@ -132,10 +136,7 @@ fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 
 fmi3Status fmi3Terminate(fmi3Instance instance)
 {
-    fmi3_instance *inst = instance;
-    if (!fmi3_allowed(inst, "fmi3Terminate", R3_TERMINATE)) return fmi3Error;
-    inst->fmu.state = S3_TERMINATED;
-    return fmi3OK;
+    return move_to(instance, "fmi3Terminate", R3_TERMINATE, S3_TERMINATED);
 }
 
 fmi3Status fmi3Reset(fmi3Instance instance)
