@@ -84,16 +84,25 @@ fmi2Status fmi2SetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
     return set_whole(c, FN_SET_BOOLEAN, vr, nvr, value, FMU_BOOLEAN);
 }
 
+/* fmi2GetString and fmi2SetString: the FMU has no String variable, so once the rule
+ * and the arguments pass, any reference is unknown. */
+static fmi2Status no_strings(fmi2Component c, fmi2_function fn, const fmi2ValueReference vr[],
+                             size_t nvr, const void *value)
+{
+    fmi2_instance *inst = (fmi2_instance *)c;
+    const char *name = fmi2_function_name(fn);
+    if (!fmi2_allowed(inst, fn)) return fmi2Error;
+    if (!fmu_arguments_ok(&inst->fmu, name, vr, nvr, value)) return fmi2Error;
+    if (nvr > 0)
+        return (fmi2Status)fmu_fail(
+            &inst->fmu, "%s: vr[0] = %u is not a String variable of this FMU", name, vr[0]);
+    return fmi2OK;
+}
+
 fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          const fmi2String value[])
 {
-    fmi2_instance *inst = (fmi2_instance *)c;
-    if (!fmi2_allowed(inst, FN_SET_STRING)) return fmi2Error;
-    if (!fmu_arguments_ok(&inst->fmu, "fmi2SetString", vr, nvr, value)) return fmi2Error;
-    if (nvr > 0)
-        return (fmi2Status)fmu_fail(
-            &inst->fmu, "fmi2SetString: vr[0] = %u is not a String variable of this FMU", vr[0]);
-    return fmi2OK;
+    return no_strings(c, FN_SET_STRING, vr, nvr, value);
 }
 
 fmi2Status fmi2GetReal(fmi2Component c, const fmi2ValueReference vr[], size_t nvr, fmi2Real value[])
@@ -148,11 +157,5 @@ fmi2Status fmi2GetBoolean(fmi2Component c, const fmi2ValueReference vr[], size_t
 fmi2Status fmi2GetString(fmi2Component c, const fmi2ValueReference vr[], size_t nvr,
                          fmi2String value[])
 {
-    fmi2_instance *inst = (fmi2_instance *)c;
-    if (!fmi2_allowed(inst, FN_GET_STRING)) return fmi2Error;
-    if (!fmu_arguments_ok(&inst->fmu, "fmi2GetString", vr, nvr, value)) return fmi2Error;
-    if (nvr > 0)
-        return (fmi2Status)fmu_fail(
-            &inst->fmu, "fmi2GetString: vr[0] = %u is not a String variable of this FMU", vr[0]);
-    return fmi2OK;
+    return no_strings(c, FN_GET_STRING, vr, nvr, value);
 }
