@@ -87,6 +87,9 @@ function(pam_harden target)
   endif()
   if(PAM_FUZZ)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    # a communication step's work bound, low enough that no input of a handful of steps
+    # reaches the fuzzer's 60 s hang limit under the sanitizers (c_src/solver)
+    target_compile_definitions(${target} PRIVATE PAM_MAX_STEPS_PER_ADVANCE=50000)
   endif()
 endfunction()
 

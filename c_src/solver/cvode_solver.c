@@ -17,8 +17,13 @@
 
 /* Steps one cvode_solver_advance may take, whatever the number of discontinuities on
  * the way: a bound on the work of one communication step (a few seconds of CPU), so
- * that an impossible problem or an absurd step fails instead of hanging. */
-static const long MAX_STEPS_PER_ADVANCE = 2000000;
+ * that an impossible problem or an absurd step fails instead of hanging. The fuzzing
+ * build lowers it: under its sanitizers a step costs 20 to 50 times more, and the
+ * fuzzer counts an input that runs over 60 s as a hang. */
+#ifndef PAM_MAX_STEPS_PER_ADVANCE
+#define PAM_MAX_STEPS_PER_ADVANCE 2000000
+#endif
+static const long MAX_STEPS_PER_ADVANCE = PAM_MAX_STEPS_PER_ADVANCE;
 
 /* Above this many states a banded system (segmented lines) takes CVODE's band solver.
  * Measured faster than dense at every segmented size, from 11 states up
