@@ -5,9 +5,11 @@ after the README's setup command:
     .venv/bin/python -m bench [--quick] [--write docs/performance.md] [--skip SECTION ...]
     .venv/bin/python -m bench.periodic [--reps 3] [--skip-n32] [--profile]
     .venv/bin/python -m bench.loop_scan [--points 100] [--container-points 8]
+    .venv/bin/python -m bench.calibration [--reps 3]
+    .venv/bin/python -m bench.sensitivities [--reps 5]
 
 The first prints the whole report (docs/performance.md holds the latest, written by
---write); the other two print their regime benchmarks on their own.
+--write); the others print their sections on their own.
 
 What every section shares, each module importing only those before it:
 

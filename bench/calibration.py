@@ -3,10 +3,15 @@
 on 2 workers, at the fits' tolerance and at 1e-8; and the 200-frequency x 64-sample
 uncertainty scan of the one-cell models (`pam scan --regime periodic --uncertainty`).
 The tolerance's other side, the finite differences' noise on an exactly confounded pair
-of columns (d and zeta), comes from bench.sensitivities' helpers."""
+of columns (d and zeta), comes from bench.sensitivities' helpers. A section of the
+report, or on its own:
+
+    .venv/bin/python -m bench.calibration [--reps 3]
+"""
 
 from __future__ import annotations
 
+import argparse
 import json
 import shutil
 import sys
@@ -16,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from bench.builds import sh
-from bench.report import Target, load, md_table
+from bench.report import Target, load, machine_summary, md_table, targets_table
 from bench.sensitivities import PAIR, differences, plant, unexplained
 from bench.timing import side_by_side
 from pam import calibration as cal
@@ -124,3 +129,20 @@ def section(reps: int) -> tuple[list[tuple[str, str]], list[Target]]:
               confounded_floor()),
              ("Target: the uncertainty scan, 200 frequencies x 64 samples", scan_text)],
             [fit_target, scan_target])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(prog="python -m bench.calibration",
+                                     description=__doc__.split("\n\n")[0])
+    parser.add_argument("--reps", type=int, default=3)
+    args = parser.parse_args()
+    print(f"# python -m bench.calibration\n\n{machine_summary()}\n")
+    sections, targets = section(args.reps)
+    for title, text in sections:
+        print(f"## {title}\n\n{text}\n")
+    print(targets_table(targets))
+    print(f"\n{machine_summary()}")
+
+
+if __name__ == "__main__":
+    main()

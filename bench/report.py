@@ -118,6 +118,12 @@ class Target:
 
 
 # ------------------------------------------------------------------ the report
+def targets_table(targets: list[Target]) -> str:
+    return md_table(["target", "required", "measured", "ratio (>= 1 met)", "verdict",
+                     "load (1 min) when measured", "setting, notes"],
+                    [t.row() for t in targets])
+
+
 def report(write: Path | None, reps: int, start_load: str, targets: list[Target],
            notes: list[str], sections: list[tuple[str, str]]) -> None:
     """Prints the report, or writes it below MARKER in `write`, keeping what is above."""
@@ -128,10 +134,8 @@ def report(write: Path | None, reps: int, start_load: str, targets: list[Target]
     out.write(f"- load average: {start_load} at the start, {load()} at the end\n\n"
               f"Repeats per timing: {reps} (median) unless a table says otherwise. The "
               "machine is shared and noisy: read the ratios measured within this run.\n\n")
-    out.write("## Targets\n\n" + md_table(
-        ["target", "required", "measured", "ratio (>= 1 met)", "verdict",
-         "load (1 min) when measured", "setting, notes"],
-        [t.row() for t in targets]) + "\n\n" + "".join(f"{n}\n\n" for n in notes))
+    out.write("## Targets\n\n" + targets_table(targets) + "\n\n"
+              + "".join(f"{n}\n\n" for n in notes))
     for title, body in sections:
         out.write(f"## {title}\n\n{body}\n\n")
     text = out.getvalue().rstrip() + "\n"
