@@ -11,8 +11,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-FAMILIES = ("validation", "bergh_tijdeman", "ablation", "periodic", "loop_orbits")
-DRAWING = ("validation", "bergh_tijdeman", "ablation")  # the others' figures are pam's
+FAMILIES = ("validation", "bergh_tijdeman", "ablation", "periodic", "loop_orbits", "calibration")
+# the others' figures are pam's own
+DRAWING = ("validation", "bergh_tijdeman", "ablation", "calibration")
 
 
 def _first_difference(committed: str, rendered: str) -> str:
