@@ -79,7 +79,7 @@ def example(results: dict) -> dict:
             "short_scan": _scan("short-scan")}
 
 
-def model_form() -> dict:
+def model_form(results: dict) -> dict:
     fits = {name: json.loads((OUT / f"fit_{name}.json").read_text()) for name in COARSE}
     predicted = read(OUT / "predictions.csv")
     t = predicted["time"]
@@ -103,7 +103,6 @@ def model_form() -> dict:
                       "agree": int((s["undesirable"].astype(bool) == truth_bad).sum()),
                       "long": int(sum((s["regime1"] != "periodic") | (s["regime2"] != "periodic")))}
                 for key, s in scans.items()}
-    results = json.loads(RESULTS.read_text())
     return {"fits": fits, "errors": errors, "verdicts": verdicts, "points": int(values.size),
             "truth": TRUTH, "train": TRAIN, "coarse": COARSE, "seconds": {
                 key: results.get(f"scan_{key}_s") for key in MODELS}}
@@ -111,7 +110,7 @@ def model_form() -> dict:
 
 def page(results: dict) -> str:
     return TEMPLATES.get_template("page.md.j2").render(
-        results=results, example=example(results), study=model_form(),
+        results=results, example=example(results), study=model_form(results),
         example_dir=f"figures/calibration/{EXAMPLE}", defaults=params.defaults(),
         noise=NOISE, offset=OFFSET, collinear=COLLINEAR, rtol=RTOL, samples=SAMPLES,
         example_duty=EXAMPLE_DUTY, short=SHORT, orifices=TRUTH_ORIFICES,
